@@ -96,6 +96,7 @@ class ContactTracker {
       d.last = pose_of(s, side);
       d.step = {};
       d.tracked_count = 0;
+      growth_ = 1.0;
       select(d, s, side);
     }
   }
@@ -103,7 +104,8 @@ class ContactTracker {
   // After an accepted step at the state s: re-evaluate the grid points the bound asks for, and
   // select and polish the minima to follow. Returns, per side, the polished gap of the
   // lowest followed minimum (negative: the events missed a two-point contact).
-  std::array<double, 2> update(const ContactState& s) {
+  std::array<double, 2> update(const ContactState& s, double growth = 1.0) {
+    growth_ = std::max(1.0, growth);
     std::array<double, 2> lowest{};
     for (int side = 0; side < 2; ++side) {
       Side& d = sides_[static_cast<std::size_t>(side)];
@@ -122,7 +124,7 @@ class ContactTracker {
           const double S = d.slope[k];
           if (d.since_lateral[k] > options_.window ||
               d.value[k] - (d.since_vertical[k] + S * d.since_lateral[k]) <
-                  options_.track + 2 * (d.step.vertical + S * d.step.lateral))
+                  options_.track + 2 * growth_ * (d.step.vertical + S * d.step.lateral))
             refresh(d, f, k);
         }
       }
@@ -285,6 +287,7 @@ class ContactTracker {
   struct Side {
     int side = 0;
     std::vector<double> chi, a, py, radius;             // grid, −r + c_w, σ(d + χ), |p̃|
+    std::vector<double> wheel_slope, d_chi;             // c_w' and G_χ of the circle minimum
     std::vector<double> value, slope, delta_star;       // the grid's circle minima and their δ
     std::vector<double> since_vertical, since_lateral;  // the bound since each was evaluated
     Bound step;                                         // the bound of the last step
@@ -337,6 +340,7 @@ class ContactTracker {
       const double chi = w.lower() + h * i;
       d.chi.push_back(chi);
       d.a.push_back(-g_.r + w.value(chi));
+      d.wheel_slope.push_back(w.derivative(chi, 1));
       d.py.push_back(sg * (g_.d + chi));
       d.radius.push_back(std::hypot(d.a.back(), d.py.back()));
       d.a_max = std::max(d.a_max, std::abs(d.a.back()));
@@ -346,6 +350,7 @@ class ContactTracker {
     d.value.assign(d.chi.size(), 0.0);
     d.slope.assign(d.chi.size(), 0.0);
     d.delta_star.assign(d.chi.size(), 0.0);
+    d.d_chi.assign(d.chi.size(), 0.0);
     d.since_vertical.assign(d.chi.size(), 0.0);
     d.since_lateral.assign(d.chi.size(), 0.0);
     // The rail: Hermite table (value, slope) and the largest slope per block of `window`.
@@ -412,6 +417,7 @@ class ContactTracker {
     const double u = sg * wy - g_.d;
     const Table& t = tables_[static_cast<std::size_t>(d.side)];
     d.delta_star[k] = f.delta;
+    d.d_chi[k] = 0.0;
     if (!(u >= t.lower && u <= t.upper)) return std::numeric_limits<double>::infinity();
     double e[3];
     t.evaluate(u, e);
@@ -421,6 +427,12 @@ class ContactTracker {
     const double ydd = f.ct * qydd - f.st * qzdd, zdd = f.st * qydd + f.ct * qzdd;
     const double gd = zd - sg * e[1] * yd, gdd = zdd - e[2] * yd * yd - sg * e[1] * ydd;
     double gap = wz + g_.r - e[0];
+    {  // G_χ at the contact's δ: ∂p/∂χ = (c' sin δ, σ, c' cos δ)
+      const double c1 = d.wheel_slope[k];
+      const double qyc = f.sp * c1 * f.sd + f.cp * sg, qzc = c1 * f.cd;
+      const double yc = f.ct * qyc - f.st * qzc, zc = f.st * qyc + f.ct * qzc;
+      d.d_chi[k] = zc - sg * e[1] * yc;
+    }
     if (gdd > 0) {
       const double step = std::clamp(-gd / gdd, -0.1, 0.1);
       gap += 0.5 * gd * step;
@@ -457,12 +469,28 @@ class ContactTracker {
     // it), so it is no candidate, and as a neighbour its true value is above any candidate's.
     for (std::size_t k = 0; k < n; ++k) {
       const double v = d.value[k];
-      if (!(v < options_.track + 2 * d.step.at(d.slope[k]))) continue;
+      if (!(v < options_.track + 2 * growth_ * d.step.at(d.slope[k]))) continue;
       const double before = k > 0 ? d.value[k - 1] : inf, after = k + 1 < n ? d.value[k + 1] : inf;
-      if (!(v <= before && v < after)) continue;
+      // A local minimum of the grid values, or one between grid points that the values do not
+      // show: G_χ rises through zero before the next point, or the gap falls toward a neighbour
+      // that is off the rail (a shallow valley at the rail's edge).
+      const bool value_minimum = v <= before && v < after;
+      const bool slope_minimum =
+          (d.d_chi[k] < 0 && k + 1 < n && d.d_chi[k + 1] > 0 && v <= after) ||
+          (d.d_chi[k] > 0 && k > 0 && d.d_chi[k - 1] < 0 && v < before);
+      const double h_grid = n > 1 ? d.chi[1] - d.chi[0] : global_.scan_step;
+      double start = d.chi[k];
+      if (!value_minimum && !slope_minimum) {
+        if (after == inf && k + 1 < n)
+          start += 0.5 * h_grid;
+        else if (before == inf && k > 0)
+          start -= 0.5 * h_grid;
+        else
+          continue;
+      }
       if (std::abs(d.chi[k] - s.chi(side)) <= global_.exclusion) continue;
       Followed c;
-      c.minimum = {true, d.chi[k], d.delta_star[k], v};
+      c.minimum = {true, start, d.delta_star[k], v};
       c.slope = d.slope[k];
       // Insert into the sorted list of the lowest.
       if (count < kTracked) {
@@ -519,6 +547,7 @@ class ContactTracker {
   std::array<Side, 2> sides_{};
   std::array<Table, 2> tables_{};
   long full_scans_ = 0;
+  double growth_ = 1.0;
 };
 
 }  // namespace wheelset

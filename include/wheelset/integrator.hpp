@@ -647,7 +647,10 @@ class KinematicIntegrator {
   // After an accepted step: update the followed minima; if one already penetrates (the events
   // missed it), switch there (counted).
   bool track(double t, double* u, ContactState& s, Orbit& out) {
-    const std::array<double, 2> lowest = tracker_.update(s);
+    double h_last = 0.0, h_next = 0.0;
+    CVodeGetLastStep(mem_, &h_last);
+    CVodeGetCurrentStep(mem_, &h_next);
+    const std::array<double, 2> lowest = tracker_.update(s, h_last > 0 ? h_next / h_last : 1.0);
     bool reinit = false;
     for (int side = 0; side < 2; ++side) {
       if (lowest[static_cast<std::size_t>(side)] < -1e-9) {

@@ -25,6 +25,43 @@ ContactGeometry s1002_uic60_1to40() {
   return ContactGeometry::from_centred_contact(find_centred_contact(track));
 }
 
+// The independent check of an orbit: at every recorded state (every `stride`-th) the whole-wheel
+// global check (competing_contacts(), contact.hpp, with `options`) looks for a competing contact
+// that penetrates. Returns the lowest competing gap found [m] (0 if none is below zero) and the
+// number of states checked.
+struct GlobalCheckResult {
+  double worst = 0.0;
+  std::size_t checked = 0;
+};
+GlobalCheckResult lowest_competing_gap(const KinematicIntegrator& it, const Orbit& o,
+                                       const GlobalCheckOptions& options, std::size_t stride = 1) {
+  GlobalCheckResult out;
+  ContactState previous = o.start;
+  for (std::size_t i = 0; i < o.trajectory.size(); ++i) {
+    const OrbitSample& p = o.trajectory[i];
+    // The sample's contact points, δ and ξ from the previous state (the samples are close).
+    const ContactState s = it.solver().solve_at_lateral(p.y, p.yaw, [&] {
+      ContactState g = previous;
+      g.yaw = p.yaw;
+      g.roll = p.roll;
+      g.X[kLateral] = p.y;
+      g.X[kVertical] = p.z;
+      for (int side = 0; side < 2; ++side) {
+        g.X[kChi + side] = p.chi[static_cast<std::size_t>(side)];
+        g.X[kGamma + side] = p.gamma[static_cast<std::size_t>(side)];
+      }
+      return g;
+    }());
+    if (!s.ok()) continue;
+    previous = s;
+    if (i % stride != 0) continue;
+    ++out.checked;
+    for (const auto& c : competing_contacts(it.geometry(), s, options))
+      if (c.found) out.worst = std::min(out.worst, c.gap);
+  }
+  return out;
+}
+
 TEST(IntegratorStandard, S1002OrbitsCloseThroughTheJumps) {
   KinematicIntegrator it(s1002_uic60_1to40());
   std::printf("  A [mm]   Omega/omega   L [m]      tan(ge)   yaw amp [mrad]  jumps  closure\n");
@@ -184,37 +221,39 @@ TEST(IntegratorStandard, S1002OrbitsOntoTheFlangeFace) {
     for (const OrbitJump& j : o.jumps)
       if (std::min(j.from_chi, j.to_chi) < -0.040) ++face;
     EXPECT_EQ(face, 4) << a_mm;
-    double worst = 0.0;
-    std::size_t checked = 0;
-    ContactState previous = o.start;
-    for (const OrbitSample& p : o.trajectory) {
-      // The sample's contact points, δ and ξ from the previous state (the samples are close).
-      const ContactState s = it.solver().solve_at_lateral(p.y, p.yaw, [&] {
-        ContactState g = previous;
-        g.yaw = p.yaw;
-        g.roll = p.roll;
-        g.X[kLateral] = p.y;
-        g.X[kVertical] = p.z;
-        for (int side = 0; side < 2; ++side) {
-          g.X[kChi + side] = p.chi[static_cast<std::size_t>(side)];
-          g.X[kGamma + side] = p.gamma[static_cast<std::size_t>(side)];
-        }
-        return g;
-      }());
-      if (!s.ok()) continue;
-      previous = s;
-      ++checked;
-      const auto cc = competing_contacts(it.geometry(), s);
-      for (const auto& c : cc)
-        if (c.found) worst = std::min(worst, c.gap);
-    }
+    const GlobalCheckResult check = lowest_competing_gap(it, o, GlobalCheckOptions{});
+    const double worst = check.worst;
+    EXPECT_GT(check.checked, o.trajectory.size() * 9 / 10) << a_mm;
     EXPECT_GT(worst, -1e-9) << a_mm;
-    EXPECT_GT(checked, o.trajectory.size() * 9 / 10) << a_mm;
     std::printf(
         "  %.1f mm: Omega/omega = %.6f, L = %.4f m, yaw amplitude %.2f mrad, roll %.2f "
         "mrad, closure %.1e, lowest competing gap %.1e m\n",
         a_mm, o.frequency_ratio, o.wavelength, o.yaw_amplitude * 1e3, o.roll_amplitude * 1e3,
         o.closure_error, worst);
+  }
+}
+
+TEST(IntegratorStandard, S1002NarrowFlangeFaceValleysAreFoundByTheEvents) {
+  // Near 6.35 mm and 11-12 mm the return jump onto the flange face goes to a valley of the gap
+  // narrower than the tracker's 1 mm wheel grid, at the edge of the rail profile (the 1:20
+  // flank, γ ≈ −35.07 mm of a domain ending at −35.78 mm): the grid values fall monotonically
+  // toward the contact and show no minimum there. The tracker also follows grid points next to
+  // the rail's edge and slope sign changes between grid points, so these jumps are events, not
+  // found after the step. Independent check: the global check at its fine setting (a 50 µm scan
+  // of the circle minima, every minimum refined) finds no penetration at any fifth recorded state.
+  KinematicIntegrator it(s1002_uic60_1to40());
+  for (const double a_mm : {6.35, 11.5}) {
+    const Orbit o = it.orbit(a_mm * 1e-3);
+    ASSERT_TRUE(o.ok) << a_mm << ": " << o.message;
+    EXPECT_EQ(o.missed_jumps, 0) << a_mm;
+    ASSERT_EQ(o.jumps.size(), 12u) << a_mm;
+    EXPECT_LT(o.closure_error, 1e-8) << a_mm;
+    EXPECT_LT(o.closure_lateral, 1e-8) << a_mm;
+    const GlobalCheckResult check = lowest_competing_gap(it, o, GlobalCheckOptions{}.fine(), 5);
+    EXPECT_GT(check.worst, -1e-9) << a_mm;
+    EXPECT_GT(check.checked, o.trajectory.size() / 6) << a_mm;
+    std::printf("  %.2f mm: %zu jumps, closure %.1e, lowest competing gap %.1e m (%zu states)\n",
+                a_mm, o.jumps.size(), o.closure_error, check.worst, check.checked);
   }
 }
 
