@@ -175,8 +175,10 @@ class ContactSolver {
   // Residual and Jacobian with respect to the unknowns (X, or X with y replaced by ϑ), derived
   // by hand from eqs. (1)–(4) (contact_jacobian_ad() gives the same by automatic
   // differentiation; the tests compare them).
+  // With `curvature`, also gap_curvature() of both sides at s (from the same evaluations).
   void evaluate(const ContactState& s, bool lateral_given, Vector10<double>& F,
-                Eigen::Matrix<double, 10, 10>& J) const {
+                Eigen::Matrix<double, 10, 10>& J,
+                std::array<double, 2>* curvature = nullptr) const {
     J.setZero();
     const double cp = std::cos(s.yaw), sp = std::sin(s.yaw), ct = std::cos(s.roll),
                  st = std::sin(s.roll);
@@ -229,6 +231,12 @@ class ContactSolver {
         J(r + 1, kLateral) = 1.0;
       }
       J(r + 2, kVertical) = 1.0;
+      if (curvature) {  // as gap_curvature()
+        const double wy1 = ct * (sp * c[1] * sd + cp * sg) - st * c[1] * cd;
+        const double wy2 = ct * sp * c[2] * sd - st * c[2] * cd;
+        const double wz2 = st * sp * c[2] * sd + ct * c[2] * cd;
+        (*curvature)[k] = wz2 - e[2] * wy1 * wy1 - e[1] * sg * wy2;
+      }
     }
   }
 

@@ -210,6 +210,11 @@ class KinematicIntegrator {
     check(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
     check(CVodeSetMaxNumSteps(mem_, options_.max_steps), "CVodeSetMaxNumSteps");
     check(CVodeSetMinStep(mem_, options_.min_step), "CVodeSetMinStep");
+    // CVODE keeps the step (and order) unchanged unless the step could grow by 1.5 (its default).
+    // On these oscillations that leaves Adams at order 5 for good: growing by 1.2 already lets it
+    // climb to order 7-9, which halves the steps of a smooth orbit (16,012 -> 6,943 over 100
+    // periods of the paper's polynomials at rtol 1e-10) and saves ~8 % on S1002/UIC60 (bench/).
+    check(CVodeSetEtaFixedStepBounds(mem_, 0.0, kFixedStepBound), "CVodeSetEtaFixedStepBounds");
     if (options_.max_order > 0) check(CVodeSetMaxOrd(mem_, options_.max_order), "CVodeSetMaxOrd");
     set_tolerances();
     const int n_roots = options_.detect_jumps ? 6 : 2;
@@ -282,6 +287,7 @@ class KinematicIntegrator {
 
  private:
   static constexpr int kPhaseYaw = 0, kPhaseCoordinate = 1;
+  static constexpr double kFixedStepBound = 1.2;  // see the constructor
   // [1/m] The fold event fires when the contact's gap curvature G*'' (fold_function()) falls
   // below this, not at zero: past a fold the contact equations have no solution nearby, so the
   // right-hand side fails there and CVODE never accepts a step on the far side of the root. Near
@@ -397,11 +403,19 @@ class KinematicIntegrator {
     Vector10<double> F;
     Eigen::Matrix<double, 10, 10> J;
     double previous = std::numeric_limits<double>::infinity();
+    std::array<double, 2> curvature{};
+    bool refreshed = false;  // a fresh Jacobian after a stale one failed to contract
     for (s.iterations = 0; s.iterations < 8; ++s.iterations) {
-      solver_.evaluate(s, lateral, F, J);
+      solver_.evaluate(s, lateral, F, J, &curvature);
       s.residual = F.cwiseAbs().maxCoeff();
-      if (!std::isfinite(s.residual) || s.residual > 1e-3 || s.residual >= previous)
-        return full();  // far, or not contracting
+      if (!std::isfinite(s.residual) || s.residual > 1e-3) return full();  // far
+      bool fresh = !chord_valid_ || s.residual > 1e-2 * previous;          // slow: a fresh Jacobian
+      if (s.residual >= previous) {
+        // Not contracting: the LU is from a state too far away (the contact point has slid
+        // since, or the branch has changed). Newton from here with the Jacobian at hand, once.
+        if (refreshed) return full();
+        refreshed = fresh = true;
+      }
       if (s.residual < tolerance_) {
         // One more chord step from the residual at hand: a linear iteration stops just below
         // the tolerance (Newton's last quadratic step lands near rounding), and the rates need
@@ -416,13 +430,14 @@ class KinematicIntegrator {
             }
           }
         }
-        s.status = !solver_.on_profiles(s) ? ContactStatus::kOffProfile
-                   : (solver_.gap_curvature(s, 0) > 0 && solver_.gap_curvature(s, 1) > 0)
-                       ? ContactStatus::kConverged
-                       : ContactStatus::kNotMinimum;
+        // The gap curvature (a minimum, not a maximum) at the state before that last step: it
+        // moved by less than the solver's tolerance.
+        s.status = !solver_.on_profiles(s)                  ? ContactStatus::kOffProfile
+                   : (curvature[0] > 0 && curvature[1] > 0) ? ContactStatus::kConverged
+                                                            : ContactStatus::kNotMinimum;
         return s;
       }
-      if (!chord_valid_ || s.residual > 1e-2 * previous) {  // slow: a fresh Jacobian
+      if (fresh) {
         chord_.compute(J);
         chord_valid_ = true;
       }
@@ -523,6 +538,7 @@ class KinematicIntegrator {
     out.jumps.push_back(j);
     current_ = fresh;
     root_key_[0] = std::numeric_limits<double>::quiet_NaN();  // the cache is on the old branch
+    chord_valid_ = false;                                     // and so is the chord's LU
     return true;
   }
 

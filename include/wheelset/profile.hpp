@@ -84,12 +84,20 @@ class QuinticSpline {
     return coefficients_[i];
   }
 
-  // Index of the segment that holds x (the end segments extend beyond the knots).
+  // Index of the segment that holds x (the end segments extend beyond the knots; NaN gives the
+  // last). A table of uniform buckets over the knot range narrows the binary search to the
+  // knots of one bucket: O(1) on average, for the contact solver's many evaluations.
   std::size_t segment(double x) const {
-    const auto it = std::upper_bound(knots_.begin(), knots_.end(), x);
-    const std::ptrdiff_t i = std::distance(knots_.begin(), it) - 1;
-    return static_cast<std::size_t>(
-        std::clamp<std::ptrdiff_t>(i, 0, static_cast<std::ptrdiff_t>(coefficients_.size()) - 1));
+    const std::size_t last = coefficients_.size() - 1;
+    if (!(x >= knots_.front())) return std::isnan(x) ? last : 0;
+    if (x >= knots_.back()) return last;
+    const auto b = std::min(static_cast<std::size_t>((x - knots_.front()) * bucket_scale_),
+                            bucket_.size() - 2);
+    const auto first = knots_.begin() + static_cast<std::ptrdiff_t>(bucket_[b]);
+    const auto end =
+        knots_.begin() + static_cast<std::ptrdiff_t>(std::min(bucket_[b + 1] + 2, knots_.size()));
+    const auto i = std::distance(knots_.begin(), std::upper_bound(first, end, x)) - 1;
+    return std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(i, 0)), last);
   }
 
  private:
@@ -97,6 +105,8 @@ class QuinticSpline {
 
   std::vector<double> knots_;
   std::vector<std::array<double, 6>> coefficients_;
+  std::vector<std::size_t> bucket_;  // bucket_[b]: the segment at knots_.front() + b / scale
+  double bucket_scale_ = 0.0;        // buckets per metre
 };
 
 // z(x) = value_at_zero + slope·x. As a wheel profile F(s) = −h s it is a cone of conicity h.
@@ -386,6 +396,14 @@ inline void QuinticSpline::fit(const std::vector<double>& x, const std::vector<d
 
   knots_ = x;
   coefficients_.resize(n);
+  const std::size_t buckets = std::max<std::size_t>(1, n);
+  bucket_scale_ = static_cast<double>(buckets) / (x.back() - x.front());
+  bucket_.resize(buckets + 1);
+  for (std::size_t b = 0; b <= buckets; ++b) {
+    const double at = x.front() + static_cast<double>(b) / bucket_scale_;
+    const auto i = std::distance(x.begin(), std::upper_bound(x.begin(), x.end(), at)) - 1;
+    bucket_[b] = std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(i, 0)), n - 1);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const double* u = d.data() + 2 * i;
     auto& a = coefficients_[i];

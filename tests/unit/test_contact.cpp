@@ -80,6 +80,27 @@ TEST(Contact, JacobianMatchesCentralDifferences) {
   }
 }
 
+TEST(Contact, GapCurvatureOnRequestMatchesSecondDifferences) {
+  // The gap curvatures evaluate() gives on request equal gap_curvature() and a central second
+  // difference of the vertical gap along the wheel profile at fixed δ (SideGap), both sides, at
+  // a solved contact under yaw and roll (where the rail point below the wheel point is γ).
+  const ContactSolver solver(paper_polynomials());
+  const ContactState s = solver.solve(0.004, 5e-5);
+  ASSERT_TRUE(s.ok()) << to_string(s.status);
+  Vector10<double> F;
+  Eigen::Matrix<double, 10, 10> J;
+  std::array<double, 2> curvature{};
+  solver.evaluate(s, false, F, J, &curvature);
+  for (int side = 0; side < 2; ++side) {
+    const auto k = static_cast<std::size_t>(side);
+    EXPECT_NEAR(curvature[k], solver.gap_curvature(s, side), 1e-12 * std::abs(curvature[k]));
+    const SideGap gap(solver.geometry(), s, side);
+    const double h = 1e-5, chi = s.chi(side), delta = s.delta(side);
+    const double fd = (gap(chi + h, delta) - 2 * gap(chi, delta) + gap(chi - h, delta)) / (h * h);
+    EXPECT_NEAR(curvature[k], fd, 1e-5 * std::abs(curvature[k])) << side;
+  }
+}
+
 TEST(Contact, MirrorSymmetry) {
   // Reflection e2 → −e2 maps (ψ, ϑ) to (−ψ, −ϑ), y to −y and exchanges the sides.
   for (const auto& g : {cone_on_crown(), paper_polynomials(), s1002_uic60()}) {

@@ -5,7 +5,9 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace {
@@ -129,6 +131,33 @@ TEST(QuinticSpline, PolynomialProfileAccuracy) {
   EXPECT_LT(e.value, 1e-12);
   EXPECT_LT(e.second, 1e-6);
   EXPECT_LT(e.fourth, 1e-3);
+}
+
+TEST(QuinticSpline, SegmentLookupAgreesWithABinarySearch) {
+  // The bucket table of segment() against std::upper_bound over all knots, on strongly
+  // non-uniform knots (clustered as on a steep flange, then sparse), at every knot, between
+  // knots, next to them by one ulp, outside the range and at NaN.
+  std::vector<double> x, y;
+  for (int i = 0; i < 40; ++i) x.push_back(1e-3 * i * i * i / 1600.0);
+  for (int i = 1; i < 30; ++i) x.push_back(x.back() + 2e-3 * i);
+  for (const double v : x) y.push_back(std::sin(40 * v));
+  const QuinticSpline spline(x, y);
+  const auto reference = [&](double at) {
+    const auto it = std::upper_bound(x.begin(), x.end(), at);
+    const std::ptrdiff_t i = std::distance(x.begin(), it) - 1;
+    return static_cast<std::size_t>(
+        std::clamp<std::ptrdiff_t>(i, 0, static_cast<std::ptrdiff_t>(x.size()) - 2));
+  };
+  std::vector<double> probes = {-1.0, x.front() - 1e-9, x.back(), x.back() + 1.0,
+                                std::numeric_limits<double>::quiet_NaN()};
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    probes.push_back(x[i]);
+    probes.push_back(std::nextafter(x[i], -1.0));
+    probes.push_back(std::nextafter(x[i], 2.0));
+    if (i + 1 < x.size()) probes.push_back(0.5 * (x[i] + x[i + 1]));
+  }
+  for (int k = 0; k <= 1000; ++k) probes.push_back(x.front() + (x.back() - x.front()) * k / 1000.0);
+  for (const double at : probes) EXPECT_EQ(spline.segment(at), reference(at)) << at;
 }
 
 TEST(QuinticSpline, RejectsTooFewOrUnsortedPoints) {
