@@ -30,13 +30,18 @@
 //     threshold, or its rail point could have moved more than W. The whole grid is evaluated at
 //     the start and after every switch.
 //  4. The local minima of the grid (away from the contact, GlobalCheckOptions::exclusion) whose
-//     gap is below the tracking threshold `track + 2 × (the bound of the last step)` are polished
-//     by Newton in (χ, δ) with the exact profile derivatives, and followed. event_gap() returns the
-//     lowest polished gap of a side: continuous along a branch, so CVODE's root finding locates
-//     the two-point contact exactly. A minimum whose gap cannot have come within 0.1 mm of zero
-//     since it was last polished (by the same bound) is not polished again inside the root
-//     function; below that the exact gap is returned, polished from a snapped start, so that the
-//     root finding does not depend on the tracker's history (the tests compare bit for bit).
+//     gap is below the tracking threshold `track + 2 × (the bound of the next step)` are polished
+//     by Newton in (χ, δ) with the exact profile derivatives, and followed. The next step's bound
+//     is the last step's times CVODE's growth of the step (up to 10 after a restart). Besides the
+//     local minima of the grid values, a valley narrower than the grid is a candidate where G_χ
+//     changes sign from − to + between neighbours, or where the gap falls toward a neighbour off
+//     the rail (a valley at the rail's edge, as on the S1002 flange face against the 1:20 flank).
+//     event_gap() returns the lowest polished gap of a side: continuous along a branch, so CVODE's
+//     root finding locates the two-point contact exactly. A minimum whose gap cannot have come
+//     within 0.1 mm of zero since it was last polished (by the same bound) is not polished again
+//     inside the root function; below that the exact gap is returned, polished from a snapped
+//     start, so that the root finding does not depend on the tracker's history (the tests compare
+//     bit for bit).
 //  5. fold_function(): the curvature of the circle-minimum gap at the contact, G_χχ − G_χδ²/G_δδ;
 //     the branch folds where it reaches zero (ContactSolver::gap_curvature() is G_χχ alone,
 //     which stays positive there under yaw).
@@ -68,8 +73,11 @@ struct TrackedMinimum {
 };
 
 struct ContactTrackerOptions {
-  double track = 2e-4;   // [m] minima below this (plus twice the last step's bound) are followed
-  double window = 1e-3;  // [m] W: lateral travel of the rail point covered by the slope bound
+  // [m] minima below this plus twice the bound of the next step (the last step's, times CVODE's
+  // growth of the step) are followed. The doubled bound is what makes it safe; this is a margin
+  // on top (2e-4 re-evaluated three times the grid points on S1002/UIC60, 10 % slower).
+  double track = 2e-5;
+  double window = 1e-3;      // [m] W: lateral travel of the rail point covered by the slope bound
   double table_step = 2e-5;  // [m] Hermite table of the rail
   bool every_step = false;   // evaluate the whole grid at every step (reference)
 };
