@@ -8,6 +8,8 @@
 
 #include <string>
 
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
 #include "wheelset/integrator.hpp"
 #include "wheelset/profile_io.hpp"
 
@@ -109,6 +111,67 @@ void BM_S1002_RatesLeastSquares(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(rolling_rates(g, s));
 }
 
+// CVODE alone: the same configuration as KinematicIntegrator (Adams, fixed-point corrector,
+// fixed-step bounds [0, 1.2], three components, two root functions, rtol 1e-10, atol 1e-14) on a
+// harmonic oscillator with the frequency of the analytic pair's orbit (2π/26.864 per radian of
+// spin) and amplitude 1 mm, 100 periods, one CVode call per step. A right-hand side that costs
+// nothing: what remains is CVODE's own work per step, the floor under every orbit benchmark.
+struct Oscillator {
+  static constexpr double kOmega = 2 * 3.14159265358979323846 / 26.864;
+  static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void*) {
+    const double* u = N_VGetArrayPointer(y);
+    double* d = N_VGetArrayPointer(ydot);
+    d[0] = -kOmega * u[1];
+    d[1] = kOmega * u[0];
+    d[2] = 0.46 + 1e-3 * u[0] * u[0];
+    return 0;
+  }
+  static int roots(sunrealtype, N_Vector y, sunrealtype* g, void*) {
+    g[0] = N_VGetArrayPointer(y)[0];
+    g[1] = N_VGetArrayPointer(y)[1];
+    return 0;
+  }
+};
+void BM_CvodeAlone_Oscillator_100Periods(benchmark::State& state) {
+  SUNContext ctx = nullptr;
+  SUNContext_Create(nullptr, &ctx);
+  N_Vector y = N_VNew_Serial(3, ctx), atol = N_VNew_Serial(3, ctx);
+  N_VConst(1e-14, atol);
+  N_VGetArrayPointer(atol)[2] = 1e-12;
+  void* mem = CVodeCreate(CV_ADAMS, ctx);
+  N_VConst(0.0, y);
+  CVodeInit(mem, &Oscillator::rhs, 0.0, y);
+  CVodeSVtolerances(mem, 1e-10, atol);
+  SUNNonlinearSolver nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
+  CVodeSetNonlinearSolver(mem, nls);
+  CVodeSetMaxNumSteps(mem, 1'000'000);
+  CVodeSetEtaFixedStepBounds(mem, 0.0, 1.2);
+  CVodeRootInit(mem, 2, &Oscillator::roots);
+  const double end = 100 * 26.864;
+  long steps = 0;
+  for (auto _ : state) {
+    double* u = N_VGetArrayPointer(y);
+    u[0] = 1e-3;
+    u[1] = u[2] = 0.0;
+    CVodeReInit(mem, 0.0, y);
+    double t = 0.0;
+    while (t < end)
+      if (CVode(mem, end, y, &t, CV_ONE_STEP) < 0) state.SkipWithError("CVode failed");
+    CVodeGetNumSteps(mem, &steps);
+    benchmark::DoNotOptimize(t);
+  }
+  state.counters["steps"] = static_cast<double>(steps);
+  // Seconds per step (printed with an SI prefix: 2u is 2 µs).
+  state.counters["time_per_step"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+  CVodeFree(&mem);
+  SUNNonlinSolFree(nls);
+  N_VDestroy(y);
+  N_VDestroy(atol);
+  SUNContext_Free(&ctx);
+}
+
 // Medians of 5 repetitions (the mean, stddev and cv are printed too).
 BENCHMARK(BM_S1002_100Periods)
     ->Unit(benchmark::kMillisecond)
@@ -131,6 +194,10 @@ BENCHMARK(BM_Analytic_100Periods)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_Analytic_100Periods_NoJumpEvents)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_CvodeAlone_Oscillator_100Periods)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
