@@ -68,6 +68,26 @@
 
 namespace wheelset {
 
+namespace detail {
+// x = A⁻¹ b from the partial-pivoting LU of a fixed-size A (P A = L U, L unit lower): the same
+// arithmetic as Eigen's PartialPivLU::solve, written out so that the compiler unrolls it. Eigen
+// takes its general triangular-solve kernels at this size, about four times slower; the chord
+// iteration of the right-hand side solves two or three times per call.
+template <int N>
+Eigen::Matrix<double, N, 1> lu_solve(const Eigen::PartialPivLU<Eigen::Matrix<double, N, N>>& lu,
+                                     const Eigen::Matrix<double, N, 1>& b) {
+  const Eigen::Matrix<double, N, N>& m = lu.matrixLU();
+  Eigen::Matrix<double, N, 1> x = lu.permutationP() * b;
+  for (int i = 1; i < N; ++i)
+    for (int j = 0; j < i; ++j) x[i] -= m(i, j) * x[j];
+  for (int i = N - 1; i >= 0; --i) {
+    for (int j = i + 1; j < N; ++j) x[i] -= m(i, j) * x[j];
+    x[i] /= m(i, i);
+  }
+  return x;
+}
+}  // namespace detail
+
 // The rates of eq. (5) in closed form. Rolling without slip at both contact points P± means that
 // the angular velocity Ω = ϑ̇ e1 + ψ̇ R1(ϑ) e3 + ω R1(ϑ) R3(ψ) e2 is parallel to D = P+ − P−:
 // ϑ̇ e1 + ψ̇ a_ψ − λ D = −a_φ, three linear equations in (ϑ̇, ψ̇, λ), solved by Cramer's rule; then
@@ -421,7 +441,7 @@ class KinematicIntegrator {
         // the tolerance (Newton's last quadratic step lands near rounding), and the rates need
         // the contact far more accurately than 1e-12 at rtol 1e-10 of small amplitudes.
         if (chord_valid_) {
-          const Vector10<double> step = chord_.solve(F);
+          const Vector10<double> step = detail::lu_solve(chord_, F);
           if (step.allFinite()) {
             s.X -= step;
             if (lateral) {
@@ -442,7 +462,7 @@ class KinematicIntegrator {
         chord_valid_ = true;
       }
       previous = s.residual;
-      const Vector10<double> step = chord_.solve(F);
+      const Vector10<double> step = detail::lu_solve(chord_, F);
       if (!step.allFinite()) return full();
       s.X -= step;
       if (lateral) {  // slot 0 holds ϑ

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <utility>
 #include <vector>
 
@@ -244,6 +245,30 @@ TEST(Integrator, FoldFunctionIsTheCurvatureOfTheCircleMinimumGap) {
                   side, fold, second, solver.gap_curvature(s, side));
     }
   }
+}
+
+TEST(Integrator, UnrolledLuSolveEqualsEigens) {
+  // detail::lu_solve (the chord iteration's solve) against PartialPivLU::solve on random 10 × 10
+  // systems that need pivoting, and on a contact Jacobian.
+  std::srand(7);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Matrix<double, 10, 10> a = Eigen::Matrix<double, 10, 10>::Random();
+    const Vector10<double> b = Vector10<double>::Random();
+    const Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> lu(a);
+    const Vector10<double> x = detail::lu_solve(lu, b), reference = lu.solve(b);
+    EXPECT_LT((x - reference).cwiseAbs().maxCoeff(), 1e-12 * reference.cwiseAbs().maxCoeff());
+    EXPECT_LT((a * x - b).cwiseAbs().maxCoeff(), 1e-11);
+  }
+  const ContactSolver solver(cone_on_crown());
+  const ContactState s = solver.solve(0.002, 1e-5);
+  ASSERT_TRUE(s.ok());
+  Vector10<double> F;
+  Eigen::Matrix<double, 10, 10> J;
+  solver.evaluate(s, true, F, J);
+  const Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> lu(J);
+  const Vector10<double> b = Vector10<double>::Random();
+  const Vector10<double> x = detail::lu_solve(lu, b), reference = lu.solve(b);
+  EXPECT_LT((x - reference).cwiseAbs().maxCoeff(), 1e-12 * reference.cwiseAbs().maxCoeff());
 }
 
 }  // namespace
