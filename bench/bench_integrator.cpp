@@ -112,7 +112,7 @@ void BM_S1002_RatesLeastSquares(benchmark::State& state) {
 }
 
 // CVODE alone: the same configuration as KinematicIntegrator (Adams, fixed-point corrector,
-// fixed-step bounds [0, 1.2], three components, two root functions, rtol 1e-10, atol 1e-14) on a
+// three components, two root functions, rtol 1e-10, atol 1e-14) on a
 // harmonic oscillator with the frequency of the analytic pair's orbit (2π/26.864 per radian of
 // spin) and amplitude 1 mm, 100 periods, one CVode call per step. A right-hand side that costs
 // nothing: what remains is CVODE's own work per step, the floor under every orbit benchmark.
@@ -145,7 +145,6 @@ void BM_CvodeAlone_Oscillator_100Periods(benchmark::State& state) {
   SUNNonlinearSolver nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
   CVodeSetNonlinearSolver(mem, nls);
   CVodeSetMaxNumSteps(mem, 1'000'000);
-  CVodeSetEtaFixedStepBounds(mem, 0.0, 1.2);
   CVodeRootInit(mem, 2, &Oscillator::roots);
   const double end = 100 * 26.864;
   long steps = 0;

@@ -230,11 +230,9 @@ class KinematicIntegrator {
     check(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
     check(CVodeSetMaxNumSteps(mem_, options_.max_steps), "CVodeSetMaxNumSteps");
     check(CVodeSetMinStep(mem_, options_.min_step), "CVodeSetMinStep");
-    // CVODE keeps the step (and order) unchanged unless the step could grow by 1.5 (its default).
-    // On these oscillations that leaves Adams at order 5 for good: growing by 1.2 already lets it
-    // climb to order 7-9, which halves the steps of a smooth orbit (16,012 -> 6,943 over 100
-    // periods of the paper's polynomials at rtol 1e-10) and saves ~8 % on S1002/UIC60 (bench/).
-    check(CVodeSetEtaFixedStepBounds(mem_, 0.0, kFixedStepBound), "CVodeSetEtaFixedStepBounds");
+    // CVODE's default step-growth threshold (1.5) is kept. Growing from 1.2 lets Adams climb from
+    // order 5 to 7-9 and halves the steps of a smooth orbit, but on the S1002 flange face it
+    // gives error bursts: periods wrong by up to 2e-7 relative at rtol 1e-10 (docs/theory.md).
     if (options_.max_order > 0) check(CVodeSetMaxOrd(mem_, options_.max_order), "CVodeSetMaxOrd");
     set_tolerances();
     const int n_roots = options_.detect_jumps ? 6 : 2;
@@ -307,7 +305,6 @@ class KinematicIntegrator {
 
  private:
   static constexpr int kPhaseYaw = 0, kPhaseCoordinate = 1;
-  static constexpr double kFixedStepBound = 1.2;  // see the constructor
   // [1/m] The fold event fires when the contact's gap curvature G*'' (fold_function()) falls
   // below this, not at zero: past a fold the contact equations have no solution nearby, so the
   // right-hand side fails there and CVODE never accepts a step on the far side of the root. Near

@@ -114,9 +114,8 @@ TEST(Integrator, KlingelClosedFormAlongTheOrbit) {
   for (const OrbitSample& p : o.trajectory)
     EXPECT_NEAR(p.yaw_rate, -std::tan(p.roll) * std::cos(p.yaw), 2e-6 * o.roll_amplitude)
         << "t = " << p.time;
-  // The half-period turning point: ψ = −A (reversibility), to the global error of CVODE's
-  // rtol 1e-10 after half a period (local error control; measured 1.2e-9 relative).
-  EXPECT_NEAR(o.yaw_amplitude, 5e-3, 4e-9 * 5e-3);
+  // The half-period turning point: ψ = −A (reversibility).
+  EXPECT_NEAR(o.yaw_amplitude, 5e-3, 1e-12);
 }
 
 TEST(Integrator, OrbitsCloseAfterOnePeriod) {
