@@ -231,12 +231,7 @@ class ContactSolver {
         J(r + 1, kLateral) = 1.0;
       }
       J(r + 2, kVertical) = 1.0;
-      if (curvature) {  // as gap_curvature()
-        const double wy1 = ct * (sp * c[1] * sd + cp * sg) - st * c[1] * cd;
-        const double wy2 = ct * sp * c[2] * sd - st * c[2] * cd;
-        const double wz2 = st * sp * c[2] * sd + ct * c[2] * cd;
-        (*curvature)[k] = wz2 - e[2] * wy1 * wy1 - e[1] * sg * wy2;
-      }
+      if (curvature) (*curvature)[k] = gap_curvature(c, e, sg, cp, sp, ct, st, cd, sd);
     }
   }
 
@@ -269,13 +264,8 @@ class ContactSolver {
     double c[3], e[3];
     g_.wheel[k].derivatives(s.chi(side), 3, c);
     g_.rail[k].derivatives(s.gamma(side), 3, e);
-    const double cp = std::cos(s.yaw), sp = std::sin(s.yaw), ct = std::cos(s.roll),
-                 st = std::sin(s.roll), cd = std::cos(s.delta(side)), sd = std::sin(s.delta(side));
-    // First and second χ-derivatives of the wheel point's lateral and vertical world coordinates.
-    const double wy1 = ct * (sp * c[1] * sd + cp * sg) - st * c[1] * cd;
-    const double wy2 = ct * sp * c[2] * sd - st * c[2] * cd;
-    const double wz2 = st * sp * c[2] * sd + ct * c[2] * cd;
-    return wz2 - e[2] * wy1 * wy1 - e[1] * sg * wy2;
+    return gap_curvature(c, e, sg, std::cos(s.yaw), std::sin(s.yaw), std::cos(s.roll),
+                         std::sin(s.roll), std::cos(s.delta(side)), std::sin(s.delta(side)));
   }
 
   // True if every contact coordinate lies on its profile.
@@ -290,6 +280,17 @@ class ContactSolver {
   }
 
  private:
+  // gap_curvature() from the profile derivatives c (wheel at χ), e (rail at γ), the side's sign
+  // and the cosines and sines of ψ, ϑ and δ.
+  static double gap_curvature(const double* c, const double* e, double sg, double cp, double sp,
+                              double ct, double st, double cd, double sd) {
+    // First and second χ-derivatives of the wheel point's lateral and vertical world coordinates.
+    const double wy1 = ct * (sp * c[1] * sd + cp * sg) - st * c[1] * cd;
+    const double wy2 = ct * sp * c[2] * sd - st * c[2] * cd;
+    const double wz2 = st * sp * c[2] * sd + ct * c[2] * cd;
+    return wz2 - e[2] * wy1 * wy1 - e[1] * sg * wy2;
+  }
+
   void newton(ContactState& s, bool lateral_given) const {
     Vector10<double> F;
     Eigen::Matrix<double, 10, 10> J;

@@ -473,6 +473,7 @@ class ContactTracker {
     int count = 0;
     const std::size_t n = d.chi.size();
     const double inf = std::numeric_limits<double>::infinity();
+    const double h = n > 1 ? d.chi[1] - d.chi[0] : global_.scan_step;  // grid step
     // A point not evaluated at this step is above the threshold by its bound (update() checks
     // it), so it is no candidate, and as a neighbour its true value is above any candidate's.
     for (std::size_t k = 0; k < n; ++k) {
@@ -486,13 +487,12 @@ class ContactTracker {
       const bool slope_minimum =
           (d.d_chi[k] < 0 && k + 1 < n && d.d_chi[k + 1] > 0 && v <= after) ||
           (d.d_chi[k] > 0 && k > 0 && d.d_chi[k - 1] < 0 && v < before);
-      const double h_grid = n > 1 ? d.chi[1] - d.chi[0] : global_.scan_step;
       double start = d.chi[k];
       if (!value_minimum && !slope_minimum) {
         if (after == inf && k + 1 < n)
-          start += 0.5 * h_grid;
+          start += 0.5 * h;
         else if (before == inf && k > 0)
-          start -= 0.5 * h_grid;
+          start -= 0.5 * h;
         else
           continue;
       }
@@ -514,7 +514,6 @@ class ContactTracker {
         std::swap(next[static_cast<std::size_t>(i)], next[static_cast<std::size_t>(i - 1)]);
     }
     const Pose p = pose_of(s, side);
-    const double h = n > 1 ? d.chi[1] - d.chi[0] : global_.scan_step;
     for (int i = 0; i < count; ++i) {
       Followed& c = next[static_cast<std::size_t>(i)];
       double chi = c.minimum.chi, delta = c.minimum.delta;
