@@ -6,6 +6,7 @@
 // Run: build/bench/bench_integrator
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <string>
 
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
@@ -112,17 +113,23 @@ void BM_S1002_RatesLeastSquares(benchmark::State& state) {
 }
 
 // CVODE alone: the same configuration as KinematicIntegrator (Adams, fixed-point corrector,
-// three components, two root functions, rtol 1e-10, atol 1e-14) on a
-// harmonic oscillator with the frequency of the analytic pair's orbit (2π/26.864 per radian of
-// spin) and amplitude 1 mm, 100 periods, one CVode call per step. A right-hand side that costs
-// nothing: what remains is CVODE's own work per step, the floor under every orbit benchmark.
+// three components, two root functions, rtol 1e-10, atol 1e-14) on a harmonic oscillator of
+// amplitude 1 mm, 100 periods, one CVode call per step. A right-hand side that costs nothing:
+// what remains is CVODE's own work per step, the floor under every orbit benchmark.
+//   Oscillator_100Periods: the period of the analytic pair's orbit (26.864 rad of spin), no
+//     restart: the floor under BM_Analytic_100Periods.
+//   Oscillator_S1002Period_400Restarts: the period of the S1002/UIC60 orbit at 1 mm (13.324 rad)
+//     and CVodeReInit four times a period, as at its 400 contact jumps (after a jump the
+//     right-hand side is discontinuous and Adams restarts at order 1): the floor under
+//     BM_S1002_100Periods, for an orbit as smooth as a sine and a contact solve that costs
+//     nothing.
 struct Oscillator {
-  static constexpr double kOmega = 2 * 3.14159265358979323846 / 26.864;
+  static inline double omega = 0.0;  // [1/rad of spin]
   static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void*) {
     const double* u = N_VGetArrayPointer(y);
     double* d = N_VGetArrayPointer(ydot);
-    d[0] = -kOmega * u[1];
-    d[1] = kOmega * u[0];
+    d[0] = -omega * u[1];
+    d[1] = omega * u[0];
     d[2] = 0.46 + 1e-3 * u[0] * u[0];
     return 0;
   }
@@ -132,7 +139,8 @@ struct Oscillator {
     return 0;
   }
 };
-void BM_CvodeAlone_Oscillator_100Periods(benchmark::State& state) {
+void cvode_alone(benchmark::State& state, double period, int restarts_per_period) {
+  Oscillator::omega = 2 * 3.14159265358979323846 / period;
   SUNContext ctx = nullptr;
   SUNContext_Create(nullptr, &ctx);
   N_Vector y = N_VNew_Serial(3, ctx), atol = N_VNew_Serial(3, ctx);
@@ -146,17 +154,32 @@ void BM_CvodeAlone_Oscillator_100Periods(benchmark::State& state) {
   CVodeSetNonlinearSolver(mem, nls);
   CVodeSetMaxNumSteps(mem, 1'000'000);
   CVodeRootInit(mem, 2, &Oscillator::roots);
-  const double end = 100 * 26.864;
+  const double end = 100 * period;
+  // Restarts off the roots (at 0.37 of each interval), so that they do not coincide with them.
+  const double every = restarts_per_period > 0 ? period / restarts_per_period : 0.0;
   long steps = 0;
   for (auto _ : state) {
     double* u = N_VGetArrayPointer(y);
     u[0] = 1e-3;
     u[1] = u[2] = 0.0;
     CVodeReInit(mem, 0.0, y);
-    double t = 0.0;
-    while (t < end)
-      if (CVode(mem, end, y, &t, CV_ONE_STEP) < 0) state.SkipWithError("CVode failed");
-    CVodeGetNumSteps(mem, &steps);
+    double t = 0.0, next = every > 0 ? 0.37 * every : end;
+    steps = 0;
+    while (t < end) {
+      CVodeSetStopTime(mem, next);
+      const int flag = CVode(mem, end, y, &t, CV_ONE_STEP);
+      if (flag < 0) state.SkipWithError("CVode failed");
+      if (flag == CV_TSTOP_RETURN && t < end) {  // (then every > 0)
+        long n = 0;
+        CVodeGetNumSteps(mem, &n);
+        steps += n;
+        CVodeReInit(mem, t, y);
+        next = std::min(next + every, end);
+      }
+    }
+    long n = 0;
+    CVodeGetNumSteps(mem, &n);
+    steps += n;
     benchmark::DoNotOptimize(t);
   }
   state.counters["steps"] = static_cast<double>(steps);
@@ -169,6 +192,12 @@ void BM_CvodeAlone_Oscillator_100Periods(benchmark::State& state) {
   N_VDestroy(y);
   N_VDestroy(atol);
   SUNContext_Free(&ctx);
+}
+void BM_CvodeAlone_Oscillator_100Periods(benchmark::State& state) {
+  cvode_alone(state, 26.864, 0);
+}
+void BM_CvodeAlone_Oscillator_S1002Period_400Restarts(benchmark::State& state) {
+  cvode_alone(state, 13.324, 4);
 }
 
 // Medians of 5 repetitions (the mean, stddev and cv are printed too).
@@ -197,6 +226,10 @@ BENCHMARK(BM_Analytic_100Periods_NoJumpEvents)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_CvodeAlone_Oscillator_100Periods)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_CvodeAlone_Oscillator_S1002Period_400Restarts)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);

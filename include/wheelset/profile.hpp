@@ -58,6 +58,21 @@ class QuinticSpline {
   // Interpolates the points (at least 6, lateral strictly increasing).
   QuinticSpline(const std::vector<double>& x, const std::vector<double>& y) { fit(x, y); }
 
+  // The same, split at `breaks` (lateral positions, each one of the x): the spline is fitted
+  // separately on each piece between breaks, with not-a-knot ends, so it is C0 at a break
+  // (the shared point), C1 to interpolation accuracy, and its curvature may jump there. For
+  // curves joined with a jump of curvature (the arcs and lines of standard profiles, a kink of
+  // a measured one): one C4 spline across such a joint rings, ~5 % of the curvature jump at
+  // the 60E1 R300/R80 junction, over ±1.5 mm. A break that would leave a piece of fewer than 6
+  // points is not used (breaks() lists the ones used). At a break the spline evaluates to the
+  // piece on its right.
+  QuinticSpline(const std::vector<double>& x, const std::vector<double>& y,
+                const std::vector<double>& breaks);
+  // The same with the breaks given as indices of the points.
+  static QuinticSpline with_break_indices(const std::vector<double>& x,
+                                          const std::vector<double>& y,
+                                          std::vector<std::size_t> breaks);
+
   // Smoothing by penalised least squares before interpolation: minimises
   // Σ (y_i − z_i)² + λ Σ (h³ y'''_i)², with λ chosen so that a sinusoid of wavelength
   // `filter_wavelength` [m] keeps half its amplitude (the filter's 50 % cut-off); longer waves
@@ -79,6 +94,10 @@ class QuinticSpline {
   double lower() const { return knots_.front(); }
   double upper() const { return knots_.back(); }
   const std::vector<double>& knots() const { return knots_; }
+  // The knots where the spline is split (increasing; empty: one C4 spline).
+  const std::vector<double>& breaks() const { return breaks_; }
+  // Indices into knots() of the breaks.
+  const std::vector<std::size_t>& break_indices() const { return break_indices_; }
   // Polynomial coefficients of segment i in powers of (x − x_i).
   const std::array<double, 6>& segment_coefficients(std::size_t i) const {
     return coefficients_[i];
@@ -102,8 +121,11 @@ class QuinticSpline {
 
  private:
   void fit(const std::vector<double>& x, const std::vector<double>& y);
+  void build_buckets();
 
   std::vector<double> knots_;
+  std::vector<double> breaks_;
+  std::vector<std::size_t> break_indices_;
   std::vector<std::array<double, 6>> coefficients_;
   std::vector<std::size_t> bucket_;  // bucket_[b]: the segment at knots_.front() + b / scale
   double bucket_scale_ = 0.0;        // buckets per metre
@@ -190,15 +212,16 @@ class ProfileCurve {
   ProfileCurve(Shape shape, double lower, double upper, std::string name)
       : shape_(std::move(shape)), lower_(lower), upper_(upper), name_(std::move(name)) {}
 
-  // The spline through sampled points (smoothed when filter_wavelength > 0), defined on their
-  // range.
+  // The spline through sampled points, split at points.breaks (smoothed when
+  // filter_wavelength > 0: then one smoothed spline, without breaks; profile_cleaning.hpp smooths
+  // between kinks), defined on their range.
   static ProfileCurve from_points(const ProfilePoints& points, double filter_wavelength = 0.0) {
     if (points.size() < 6)
       throw InputError(points.source, 0, "a profile needs at least 6 points for a quintic spline");
     QuinticSpline spline =
         filter_wavelength > 0
             ? QuinticSpline::smoothed(points.lateral, points.vertical, filter_wavelength)
-            : QuinticSpline(points.lateral, points.vertical);
+            : QuinticSpline(points.lateral, points.vertical, points.breaks);
     const double lo = spline.lower(), hi = spline.upper();
     return ProfileCurve(std::move(spline), lo, hi, points.source);
   }
@@ -396,14 +419,7 @@ inline void QuinticSpline::fit(const std::vector<double>& x, const std::vector<d
 
   knots_ = x;
   coefficients_.resize(n);
-  const std::size_t buckets = std::max<std::size_t>(1, n);
-  bucket_scale_ = static_cast<double>(buckets) / (x.back() - x.front());
-  bucket_.resize(buckets + 1);
-  for (std::size_t b = 0; b <= buckets; ++b) {
-    const double at = x.front() + static_cast<double>(b) / bucket_scale_;
-    const auto i = std::distance(x.begin(), std::upper_bound(x.begin(), x.end(), at)) - 1;
-    bucket_[b] = std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(i, 0)), n - 1);
-  }
+  build_buckets();
   for (std::size_t i = 0; i < n; ++i) {
     const double* u = d.data() + 2 * i;
     auto& a = coefficients_[i];
@@ -416,6 +432,67 @@ inline void QuinticSpline::fit(const std::vector<double>& x, const std::vector<d
       a[3 + k] = v;
     }
   }
+}
+
+inline void QuinticSpline::build_buckets() {
+  const std::vector<double>& x = knots_;
+  const std::size_t n = x.size() - 1;
+  const std::size_t buckets = std::max<std::size_t>(1, n);
+  bucket_scale_ = static_cast<double>(buckets) / (x.back() - x.front());
+  bucket_.resize(buckets + 1);
+  for (std::size_t b = 0; b <= buckets; ++b) {
+    const double at = x.front() + static_cast<double>(b) / bucket_scale_;
+    const auto i = std::distance(x.begin(), std::upper_bound(x.begin(), x.end(), at)) - 1;
+    bucket_[b] = std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(i, 0)), n - 1);
+  }
+}
+
+inline QuinticSpline::QuinticSpline(const std::vector<double>& x, const std::vector<double>& y,
+                                    const std::vector<double>& breaks) {
+  std::vector<std::size_t> indices;
+  for (const double b : breaks) {
+    const auto it = std::lower_bound(x.begin(), x.end(), b);
+    std::size_t i = static_cast<std::size_t>(std::distance(x.begin(), it));
+    if (i > 0 && (i == x.size() || std::abs(x[i - 1] - b) < std::abs(x[i] - b))) --i;
+    if (i >= x.size() || !(std::abs(x[i] - b) <= 1e-12 * std::max(1.0, std::abs(b))))
+      throw InputError("quintic spline: the break at " + std::to_string(b * 1e3) +
+                       " mm is not one of the points; a break must be a sample point");
+    indices.push_back(i);
+  }
+  *this = with_break_indices(x, y, std::move(indices));
+}
+
+inline QuinticSpline QuinticSpline::with_break_indices(const std::vector<double>& x,
+                                                       const std::vector<double>& y,
+                                                       std::vector<std::size_t> breaks) {
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+  // Keep a break only if it leaves at least 6 points on both sides of it (to the last kept one).
+  std::vector<std::size_t> used;
+  std::size_t start = 0;
+  for (const std::size_t b : breaks)
+    if (b >= start + 5 && b + 5 < x.size()) {
+      used.push_back(b);
+      start = b;
+    }
+  if (used.empty()) return QuinticSpline(x, y);
+  QuinticSpline out;
+  out.knots_ = x;
+  std::size_t a = 0;
+  used.push_back(x.size() - 1);
+  for (const std::size_t e : used) {
+    const auto first = static_cast<std::ptrdiff_t>(a), last = static_cast<std::ptrdiff_t>(e + 1);
+    const QuinticSpline piece(std::vector<double>(x.begin() + first, x.begin() + last),
+                              std::vector<double>(y.begin() + first, y.begin() + last));
+    out.coefficients_.insert(out.coefficients_.end(), piece.coefficients_.begin(),
+                             piece.coefficients_.end());
+    a = e;
+  }
+  used.pop_back();
+  out.break_indices_ = used;
+  for (const std::size_t b : used) out.breaks_.push_back(x[b]);
+  out.build_buckets();
+  return out;
 }
 
 inline QuinticSpline QuinticSpline::smoothed(const std::vector<double>& x,

@@ -21,6 +21,11 @@
 //    optional leading '+'. Parsing does not depend on the locale. No thousands separators, quotes,
 //    hexadecimal, NaN or infinity.
 //  - '#' starts a comment, on a line of its own or after the values; blank lines are ignored.
+//  - Breaks: a comment line `# breaks: v1, v2, ...` (lateral values in the file's units,
+//    separated by commas or blanks; several such lines add up) lists points where the curve is
+//    only C1 or C0 (ProfilePoints::breaks; the spline is split there). Each value must repeat
+//    the lateral value of a point of the file (to 1e-9 of its unit). wheelset-profiles writes
+//    them at the junctions of the standard profiles where the curvature jumps.
 //  - Header: the first line that is not blank or a comment is a header, and is skipped, if none of
 //    its fields is a number, not even one with a decimal comma (e.g. `s_mm,F_mm`). Only that line
 //    may be a header.
@@ -66,6 +71,10 @@ struct ProfilePoints {
   std::vector<double> vertical;  // [m]
   std::string source;            // file name or a description, used in messages
   std::vector<int> lines;        // source line of each point in `source` (empty if not from a file)
+  // [m] lateral positions of points where the curve is only C1 (a jump of curvature, as where
+  // an arc meets a line in a standard profile) or C0 (a kink): the spline is split there
+  // (QuinticSpline). Each is one of `lateral`. Empty: the curve is smooth.
+  std::vector<double> breaks;
 
   std::size_t size() const { return lateral.size(); }
 };
@@ -204,6 +213,8 @@ inline ProfilePoints parse_profile_csv(std::istream& in, const std::string& sour
 
   std::vector<double> lateral, vertical;  // in file units, in file order
   std::vector<int> lines;
+  std::vector<double> breaks;  // in file units
+  std::vector<int> break_lines;
   int direction = 0;  // +1 increasing, -1 decreasing, 0 not known yet
   bool seen_content = false;
   std::string raw;
@@ -218,8 +229,26 @@ inline ProfilePoints parse_profile_csv(std::istream& in, const std::string& sour
       throw InputError(source_name, line_no,
                        "carriage return inside the line: the file has old Mac (CR-only) line "
                        "endings; convert it to LF or CRLF line endings");
-    if (const auto hash = line.find('#'); hash != std::string_view::npos)
+    if (const auto hash = line.find('#'); hash != std::string_view::npos) {
+      const std::string_view comment = detail::trim_blanks(line.substr(hash + 1));
+      constexpr std::string_view kBreaks = "breaks:";
+      if (detail::trim_blanks(line.substr(0, hash)).empty() &&
+          comment.substr(0, kBreaks.size()) == kBreaks) {
+        std::string list(comment.substr(kBreaks.size()));
+        std::replace(list.begin(), list.end(), ',', ' ');
+        for (const std::string_view field : detail::split_whitespace(list)) {
+          double v = 0.0;
+          if (detail::parse_number(field, v) != detail::NumberStatus::ok || !std::isfinite(v))
+            throw InputError(source_name, line_no,
+                             "break value '" + std::string(field) +
+                                 "' is not a number: write '# breaks:' followed by lateral "
+                                 "values of points, such as '# breaks: -10.5, 10.5'");
+          breaks.push_back(v);
+          break_lines.push_back(line_no);
+        }
+      }
       line = line.substr(0, hash);
+    }
     line = detail::trim_blanks(line);
     if (line.empty()) continue;
 
@@ -370,6 +399,19 @@ inline ProfilePoints parse_profile_csv(std::istream& in, const std::string& sour
     points.lateral.push_back(lateral[i] * options.unit_to_metre);
     points.vertical.push_back(vertical[i] * options.unit_to_metre);
   }
+  for (std::size_t k = 0; k < breaks.size(); ++k) {
+    const double b = breaks[k];
+    const auto at = std::find_if(lateral.begin(), lateral.end(), [&](double x) {
+      return std::abs(x - b) <= 1e-9 * std::max(1.0, std::abs(b));
+    });
+    if (at == lateral.end())
+      throw InputError(source_name, break_lines[k],
+                       "break at " + format_exact(b) + " " + unit +
+                           " is not one of the profile's points: a break must repeat the "
+                           "lateral value of a point; correct it or delete it");
+    points.breaks.push_back(*at * options.unit_to_metre);
+  }
+  std::sort(points.breaks.begin(), points.breaks.end());
   points.lines = std::move(lines);
   return points;
 }
@@ -454,8 +496,14 @@ inline void write_profile_csv(const std::filesystem::path& path, const ProfilePo
     }
     if (!any) out << "#\n";
   }
-  out << lateral_name << ',' << vertical_name << '\n';
   out << std::setprecision(15);
+  if (!points.breaks.empty()) {
+    out << "# breaks:";
+    for (std::size_t k = 0; k < points.breaks.size(); ++k)
+      out << (k ? ", " : " ") << points.breaks[k] * 1e3;
+    out << '\n';
+  }
+  out << lateral_name << ',' << vertical_name << '\n';
   for (std::size_t i = 0; i < points.size(); ++i)
     out << points.lateral[i] * 1e3 << ',' << points.vertical[i] * 1e3 << '\n';
   detail::write_file_atomically(path, out.str());

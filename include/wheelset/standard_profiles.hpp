@@ -203,6 +203,30 @@ class AnalyticProfile {
     return j;
   }
   const std::vector<Section>& sections() const { return sections_; }
+  // The junctions [m] where the curvature (or the slope) jumps: F'' of the two sections differs
+  // by more than 1e-6 of the larger (and 1e-9 1/mm). sample(step, true) lists them as the
+  // points' breaks, where the spline of the points is split (QuinticSpline): one C4 spline
+  // across such a junction rings. Arc/line and arc/arc junctions are breaks, C4 blends are not.
+  // Where the published sections do not meet in value (EN 15302: up to 5e-4 mm), the piece on
+  // the left of a break still rings, from the junction point's value (the right section's).
+  std::vector<double> curvature_breaks() const {
+    std::vector<double> out = curvature_breaks_mm();
+    for (double& b : out) b /= 1000.0;
+    return out;
+  }
+  std::vector<double> curvature_breaks_mm() const {
+    std::vector<double> out;
+    for (std::size_t i = 1; i < sections_.size(); ++i) {
+      const double j = sections_[i].begin_mm;
+      const double left = sections_[i - 1].second_derivative_mm(j),
+                   right = sections_[i].second_derivative_mm(j);
+      const double slope_jump = std::abs(sections_[i].slope(j) - sections_[i - 1].slope(j));
+      if (std::abs(right - left) > 1e-6 * std::max(std::abs(left), std::abs(right)) + 1e-9 ||
+          slope_jump > 1e-9)
+        out.push_back(j);
+    }
+    return out;
+  }
 
   // Profile height [m] at the lateral position [m]; NaN outside the domain.
   double height(double lateral_m) const {
@@ -228,7 +252,9 @@ class AnalyticProfile {
   // lateral strictly increasing. Arcs are divided in equal angles, straight lines in equal
   // lengths, polynomials and blends in equal arc lengths (Gauss-Legendre quadrature and Newton
   // inversion).
-  ProfilePoints sample(double max_step_m = 1e-4) const {
+  // with_breaks: the points' breaks are the curvature_breaks() (off by default: the bundled
+  // profiles/ are written without them, see README "Known limits").
+  ProfilePoints sample(double max_step_m = 1e-4, bool with_breaks = false) const {
     if (!(max_step_m > 0.0) || !std::isfinite(max_step_m))
       throw InputError(name_ + ": sample step must be a positive length in metres");
     const double h = max_step_m * 1000.0 * (1.0 - 1e-9);  // [mm], margin against rounding
@@ -252,6 +278,8 @@ class AnalyticProfile {
       p.lateral.push_back(xi / 1000.0);
       p.vertical.push_back(height(p.lateral.back()));
     }
+    if (with_breaks)  // each junction is one of the points: x holds its begin_mm exactly
+      for (const double b : curvature_breaks_mm()) p.breaks.push_back(b / 1000.0);
     return p;
   }
 

@@ -138,16 +138,19 @@ CentredContact find_centred_contact(const Track& track, const CentredContactOpti
 // Implementation.
 
 namespace detail {
-// Points (x, z) representing a curve: the spline's own knots, or samples every 0.05 mm.
-inline void curve_points(const ProfileCurve& curve, std::vector<double>& x,
-                         std::vector<double>& z) {
+// Points (x, z) representing a curve: the spline's own knots (and the indices of its breaks),
+// or samples every 0.05 mm.
+inline void curve_points(const ProfileCurve& curve, std::vector<double>& x, std::vector<double>& z,
+                         std::vector<std::size_t>& breaks) {
   x.clear();
   z.clear();
+  breaks.clear();
   if (const auto* spline = std::get_if<QuinticSpline>(&curve.shape())) {
     for (double k : spline->knots()) {
       x.push_back(k + curve.lateral_shift());
       z.push_back(curve.value(x.back()));
     }
+    breaks = spline->break_indices();
     return;
   }
   const double step = 5e-5;
@@ -165,7 +168,8 @@ inline void Track::place_rail() {
   // Rotate the rail by the cant (the field side, +y, rises) and keep the part that is a graph
   // over q with slope below the limit, around the top of the head.
   std::vector<double> y, z;
-  detail::curve_points(rail_input_, y, z);
+  std::vector<std::size_t> breaks;
+  detail::curve_points(rail_input_, y, z, breaks);
   std::vector<double> q(y.size()), zr(y.size());
   for (std::size_t i = 0; i < y.size(); ++i) {
     q[i] = y[i] * c - z[i] * s;
@@ -223,9 +227,13 @@ inline void Track::place_rail() {
   for (auto& v : qh) v += offset_q_;
   for (auto& v : zh) v += offset_z_;
   const bool exact_shape = cant == 0.0 && first == 0 && last + 1 == q.size();
-  rail_placed_ =
-      exact_shape ? rail_input_.shifted(offset_q_, offset_z_)
-                  : ProfileCurve(QuinticSpline(qh, zh), qh.front(), qh.back(), rail_input_.name());
+  // The rotated knots keep the spline's breaks (a jump of curvature stays one under rotation).
+  std::vector<std::size_t> kept_breaks;
+  for (const std::size_t b : breaks)
+    if (b > first && b < last) kept_breaks.push_back(b - first);
+  rail_placed_ = exact_shape ? rail_input_.shifted(offset_q_, offset_z_)
+                             : ProfileCurve(QuinticSpline::with_break_indices(qh, zh, kept_breaks),
+                                            qh.front(), qh.back(), rail_input_.name());
 }
 
 namespace detail {

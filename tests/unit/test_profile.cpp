@@ -248,3 +248,55 @@ TEST(LocalProfile, WheelAndRailLocalForms) {
 }
 
 }  // namespace
+
+// --- breaks -----------------------------------------------------------------------------------
+
+namespace {
+// A line of slope 0.05 for x < 0 and the parabola 0.05 x + x² / (2 R) for x ≥ 0: C1 at 0, the
+// curvature jumps from 0 to 1/R (as where a tangent line meets an arc).
+constexpr double kJumpRadius = 0.08;
+double line_then_parabola(double x) {
+  return 0.05 * x + (x > 0 ? x * x / (2 * kJumpRadius) : 0.0);
+}
+}  // namespace
+
+TEST(QuinticSpline, BreakFollowsAJumpOfCurvature) {
+  std::vector<double> x, y;
+  sample(line_then_parabola, -0.01, 0.01, 1e-4, x, y);  // 0 is the 101st point
+  const QuinticSpline split(x, y, {0.0}), single(x, y);
+  ASSERT_EQ(split.breaks().size(), 1u);
+  EXPECT_EQ(split.breaks()[0], 0.0);
+  double split_error = 0.0, single_error = 0.0;
+  for (double at = -0.0099; at < 0.0099; at += 1e-6) {
+    const double exact = at >= 0 ? 1.0 / kJumpRadius : 0.0;
+    split_error = std::max(split_error, std::abs(split.derivative(at, 2) - exact));
+    single_error = std::max(single_error, std::abs(single.derivative(at, 2) - exact));
+  }
+  // Each piece is a polynomial of degree ≤ 2, which the not-a-knot quintic reproduces.
+  EXPECT_LT(split_error, 1e-6 / kJumpRadius);
+  EXPECT_GT(single_error, 0.05 / kJumpRadius);  // the single C4 spline rings
+  // C0 at the break exactly, C1 to interpolation accuracy; the right piece at the break itself.
+  const double left = std::nextafter(0.0, -1.0);
+  EXPECT_NEAR(split.value(left), split.value(0.0), 1e-18);
+  EXPECT_NEAR(split.derivative(left, 1), 0.05, 1e-12);
+  EXPECT_NEAR(split.derivative(0.0, 1), 0.05, 1e-12);
+  EXPECT_NEAR(split.derivative(left, 2), 0.0, 1e-9);
+  EXPECT_NEAR(split.derivative(0.0, 2), 1.0 / kJumpRadius, 1e-9);
+}
+
+TEST(QuinticSpline, BreaksThatLeaveFewerThanSixPointsAreNotUsed) {
+  std::vector<double> x, y;
+  sample([](double v) { return std::sin(40 * v); }, 0.0, 0.019, 1e-3, x, y);  // 20 points
+  const auto split = QuinticSpline::with_break_indices(x, y, {17, 3, 10, 10});
+  ASSERT_EQ(split.break_indices().size(), 1u);  // 3 and 17 would leave 4 and 3 points
+  EXPECT_EQ(split.break_indices()[0], 10u);
+  EXPECT_EQ(split.breaks()[0], x[10]);
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(split.value(x[i]), y[i], 1e-15) << i;
+}
+
+TEST(QuinticSpline, BreakMustBeOneOfThePoints) {
+  std::vector<double> x, y;
+  sample([](double v) { return v * v; }, 0.0, 0.019, 1e-3, x, y);
+  EXPECT_THROW(QuinticSpline(x, y, {0.0105}), wheelset::InputError);
+  EXPECT_NO_THROW(QuinticSpline(x, y, {x[9]}));
+}

@@ -376,3 +376,40 @@ TEST_F(ProfileIo, InvalidUnitFactor) {
 }
 
 }  // namespace
+
+// --- breaks -----------------------------------------------------------------------------------
+namespace {
+
+TEST_F(ProfileIo, BreaksRoundTripThroughWriter) {
+  ProfilePoints p;
+  for (int i = 0; i < 50; ++i) {
+    p.lateral.push_back(-0.01 + 0.0004 * i + 1e-9 * std::sin(i));
+    p.vertical.push_back(1e-3 * std::cos(100.0 * p.lateral.back()));
+  }
+  p.breaks = {p.lateral[12], p.lateral[30]};
+  const fs::path path = dir_ / "breaks.csv";
+  wheelset::write_profile_csv(path, p, {"with breaks"}, "s_mm", "F_mm");
+  const ProfilePoints q = read_profile_csv(path);
+  ASSERT_EQ(q.breaks.size(), 2u);
+  EXPECT_EQ(q.breaks[0], q.lateral[12]);  // the same text: the same double
+  EXPECT_EQ(q.breaks[1], q.lateral[30]);
+}
+
+TEST_F(ProfileIo, BreaksInAnyOrderAndOnSeveralLines) {
+  const ProfilePoints p = read(
+      "# breaks: 3, 1\n#breaks:5\ns,z\n0,0\n1,0\n2,0\n3,0\n4,0\n5,0\n6,0\n7,"
+      "0\n8,0\n9,0\n10,0\n");
+  EXPECT_EQ(p.breaks, (std::vector<double>{1e-3, 3e-3, 5e-3}));
+}
+
+TEST_F(ProfileIo, BreakThatIsNotAPointIsAnError) {
+  expect_error("s,z\n0,0\n1,0\n2,0\n3,0\n4,0\n# breaks: 2.5\n5,0\n6,0\n7,0\n8,0\n9,0\n10,0\n", 7,
+               {"break at 2.5 mm", "not one of the profile's points"});
+}
+
+TEST_F(ProfileIo, BreakThatIsNotANumberIsAnError) {
+  expect_error("# breaks: 2, two\ns,z\n0,0\n1,0\n2,0\n3,0\n4,0\n5,0\n6,0\n7,0\n8,0\n9,0\n10,0\n", 1,
+               {"break value 'two'", "not a number"});
+}
+
+}  // namespace

@@ -676,3 +676,57 @@ TEST(AllProfiles, SampleRejectsBadStep) {
 }
 
 }  // namespace
+
+// --- breaks: the spline of the samples split where the curvature jumps ------------------------
+
+namespace {
+
+// The largest error of the sampled profile's spline F'' within ±window of x0 (the junction
+// itself excluded), relative to |F''| of the definition (absolute where that is below 1 1/m).
+double worst_curvature_error(const AnalyticProfile& p, const wheelset::ProfilePoints& points,
+                             double x0, double window) {
+  const wheelset::ProfileCurve curve = wheelset::ProfileCurve::from_points(points);
+  double worst = 0.0;
+  for (double x = x0 - window; x <= x0 + window; x += 1e-7) {
+    if (std::abs(x - x0) < 1e-9) continue;
+    const double exact = p.second_derivative(x);
+    worst =
+        std::max(worst, std::abs(curve.derivative(x, 2) - exact) / std::max(1.0, std::abs(exact)));
+  }
+  return worst;
+}
+
+TEST(StandardProfileBreaks, ArcJunctionsOfS1002AndTheC4BlendsAreNot) {
+  const S1002Wheel wheel;
+  const std::vector<double> b = wheel.curvature_breaks();
+  // Arc/arc (R20.5/R12, R12/R13.5, R13.5/line E), line E/arc R13 and tread/bevel: the junctions
+  // of the published definition; the blends at -37, -33, -28, -24 mm are C4 by construction.
+  const std::vector<double> expected{-62.764706, -49.662510, -39.764474, -38.426669, 32.157960};
+  ASSERT_EQ(b.size(), expected.size());
+  for (std::size_t i = 0; i < b.size(); ++i) EXPECT_NEAR(b[i] / mm, expected[i], 1e-6) << i;
+  const wheelset::ProfilePoints points = wheel.sample(1e-4, true);
+  EXPECT_EQ(points.breaks, b);  // each one of the points, exactly
+  EXPECT_TRUE(wheel.sample(1e-4).breaks.empty());
+}
+
+TEST(StandardProfileBreaks, SplitSplineFollowsTheExactCurvatureOf60E1) {
+  const Rail60E1 rail;
+  const auto with = rail.sample(1e-4, true), without = rail.sample(1e-4);
+  for (const double j : {-25.98797 * mm, -10.5 * mm, 10.5 * mm, 25.98797 * mm}) {
+    // One C4 spline across the R300/R80 and R80/R13 junctions rings (the error is of the order
+    // of the curvature itself next to them); split there, it follows the arcs.
+    EXPECT_LT(worst_curvature_error(rail, with, j, 1.5 * mm), 1e-5) << j / mm;
+    EXPECT_GT(worst_curvature_error(rail, without, j, 1.5 * mm), 0.5) << j / mm;
+  }
+}
+
+TEST(StandardProfileBreaks, SplitSplineFollowsTheExactCurvatureOfS1002) {
+  const S1002Wheel wheel;
+  const auto with = wheel.sample(1e-4, true), without = wheel.sample(1e-4);
+  for (const double j : wheel.curvature_breaks()) {
+    EXPECT_LT(worst_curvature_error(wheel, with, j, 1.5 * mm), 2e-2) << j / mm;
+    EXPECT_GT(worst_curvature_error(wheel, without, j, 1.5 * mm), 0.3) << j / mm;
+  }
+}
+
+}  // namespace

@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <variant>
+
+#include "wheelset/standard_profiles.hpp"
 
 namespace {
 
@@ -139,6 +142,36 @@ TEST(Track, GaugePointIsPlacedAtHalfGauge) {
   EXPECT_NEAR(track.to_track(y14, -0.014)[0], 0.7175, 1e-12);
   EXPECT_NEAR(track.gauge_point(), 0.7175, 1e-15);
   EXPECT_NEAR(track.rail().value(0.7175), -0.014, 1e-9);
+}
+
+// The rail inclined by 1:40 is a new spline through the rotated knots; it keeps the breaks of
+// the input spline (the 60E1 arc junctions, a rotation keeps a jump of curvature): on each side
+// of every break the placed rail's curvature κ = |z''| / (1 + z'²)^{3/2} (invariant under the
+// rotation) is that of one of the 60E1 arcs R300, R80, R13 or of the 1:20 flank, and differs
+// from the other side.
+TEST(Track, InclinedRailKeepsTheBreaksOfItsSpline) {
+  const wheelset::standard::Rail60E1 rail60;
+  const ProfileCurve rail = ProfileCurve::from_points(rail60.sample(1e-4, true));
+  const Track track(ProfileCurve(Line{0.0, -0.05}, -0.07, 0.06, "cone"), rail, TrackSetup{});
+  const auto* spline = std::get_if<QuinticSpline>(&track.rail().shape());
+  ASSERT_NE(spline, nullptr);
+  ASSERT_GE(spline->breaks().size(), 4u);
+  const auto radius_mm = [&](double q) {
+    const double d1 = track.rail().derivative(q, 1), d2 = track.rail().derivative(q, 2);
+    return 1e3 * std::pow(1 + d1 * d1, 1.5) / std::abs(d2);  // [mm]: 1/κ
+  };
+  for (const double b : spline->breaks()) {
+    const double q = b + track.rail().lateral_shift();
+    const double left = radius_mm(q - 2e-6), right = radius_mm(q + 2e-6);
+    const auto is_arc = [](double r) {
+      for (const double expected : {300.0, 80.0, 13.0})
+        if (std::abs(r - expected) < 1e-4 * expected) return true;
+      return r > 1e5;  // the flank
+    };
+    EXPECT_TRUE(is_arc(left)) << b << ": " << left;
+    EXPECT_TRUE(is_arc(right)) << b << ": " << right;
+    EXPECT_GT(std::abs(left - right), 1.0) << b;
+  }
 }
 
 }  // namespace
