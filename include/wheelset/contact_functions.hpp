@@ -174,8 +174,10 @@ class ContactFunctions {
             side = sd;
         }
         if (side < 0) {
-          state = trial;
-          last_check_ = cc;
+          if (!hopped_a_fold(state, trial, lateral, yaw, jumps)) {
+            state = trial;
+            last_check_ = cc;
+          }
           return true;
         }
       } else {
@@ -240,6 +242,49 @@ class ContactFunctions {
     why = "more than 4 contact jumps within one step at y = " + std::to_string(lateral * 1e3) +
           " mm: reduce the step";
     return false;
+  }
+
+  // Newton from the warm start can land beyond a fold on the competing branch when the competing
+  // minimum existed only between two table points (a shallow dent that touches and vanishes
+  // within the step, as where the S1002 flange root meets the 60E1 gauge corner at 1:20): no
+  // penetration is seen at either point, but the contact has moved by more than min_jump. Then
+  // the move is bisected to jump_resolution: if it stays above min_jump over that interval it
+  // is a jump (reported; `state` is left at the new branch at `lateral`), else it was a steep
+  // slide (false: the caller takes `trial`).
+  bool hopped_a_fold(ContactState& state, const ContactState& trial, double lateral, double yaw,
+                     std::vector<ContactJump>& jumps) const {
+    int side = -1;
+    for (int sd = 0; sd < 2; ++sd)
+      if (std::abs(trial.chi(sd) - state.chi(sd)) >= options_.min_jump) side = sd;
+    if (side < 0) return false;
+    double lo = -state.lateral(), hi = lateral;
+    ContactState at_lo = state, at_hi = trial;
+    // Finer than jump_resolution: next to a fold the contact slides as √(y_fold − y), fast
+    // enough to move min_jump within a micrometre.
+    const double resolution = std::min(options_.jump_resolution, 1e-10);
+    while (std::abs(hi - lo) > resolution) {
+      const double mid = 0.5 * (lo + hi);
+      const ContactState m = solver_.solve_at_lateral(-mid, yaw, at_lo);
+      if (m.ok() && std::abs(m.chi(side) - at_lo.chi(side)) < options_.min_jump) {
+        lo = mid;
+        at_lo = m;
+      } else {
+        hi = mid;
+        if (m.ok()) at_hi = m;
+      }
+    }
+    if (std::abs(at_hi.chi(side) - at_lo.chi(side)) < options_.min_jump) return false;
+    ContactJump jump;
+    jump.lateral = 0.5 * (lo + hi);
+    jump.side = side;
+    jump.from_wheel_s = wheel_s(side, at_lo.chi(side));
+    jump.to_wheel_s = wheel_s(side, at_hi.chi(side));
+    jump.from_rail_y = rail_y(side, at_lo.gamma(side));
+    jump.to_rail_y = rail_y(side, at_hi.gamma(side));
+    jumps.push_back(jump);
+    state = trial;
+    last_check_ = competing_contacts(solver_.geometry(), trial, options_.global);
+    return true;
   }
 
   const Track* track_;  // null for local profiles

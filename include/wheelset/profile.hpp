@@ -59,13 +59,17 @@ class QuinticSpline {
   QuinticSpline(const std::vector<double>& x, const std::vector<double>& y) { fit(x, y); }
 
   // The same, split at `breaks` (lateral positions, each one of the x): the spline is fitted
-  // separately on each piece between breaks, with not-a-knot ends, so it is C0 at a break
-  // (the shared point), C1 to interpolation accuracy, and its curvature may jump there. For
+  // separately on each piece, with not-a-knot ends, and its curvature may jump at a break. For
   // curves joined with a jump of curvature (the arcs and lines of standard profiles, a kink of
-  // a measured one): one C4 spline across such a joint rings, ~5 % of the curvature jump at
-  // the 60E1 R300/R80 junction, over ±1.5 mm. A break that would leave a piece of fewer than 6
-  // points is not used (breaks() lists the ones used). At a break the spline evaluates to the
-  // piece on its right.
+  // a measured one): one C4 spline across such a joint rings, with errors of the order of the
+  // curvature itself next to the 60E1 R300/R80 junction. The point at a break belongs to the
+  // piece on its right (a junction point carries the value of the section that starts there);
+  // the piece on the left is fitted up to the point before and its last polynomial continues
+  // to the break. So the spline is C0 and C1 at a break to interpolation accuracy where the
+  // data are, and a value step of the data there (published sections that do not quite meet)
+  // stays a step instead of ringing through the left piece. A break that would leave a piece
+  // of fewer than 6 points is not used (breaks() lists the ones used). At a break the spline
+  // evaluates to the piece on its right.
   QuinticSpline(const std::vector<double>& x, const std::vector<double>& y,
                 const std::vector<double>& breaks);
   // The same with the breaks given as indices of the points.
@@ -467,11 +471,12 @@ inline QuinticSpline QuinticSpline::with_break_indices(const std::vector<double>
                                                        std::vector<std::size_t> breaks) {
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
-  // Keep a break only if it leaves at least 6 points on both sides of it (to the last kept one).
+  // Keep a break only if it leaves at least 6 points on both sides of it (to the last kept one;
+  // the break's own point on the right).
   std::vector<std::size_t> used;
   std::size_t start = 0;
   for (const std::size_t b : breaks)
-    if (b >= start + 5 && b + 5 < x.size()) {
+    if (b >= start + 6 && b + 5 < x.size()) {
       used.push_back(b);
       start = b;
     }
@@ -479,13 +484,23 @@ inline QuinticSpline QuinticSpline::with_break_indices(const std::vector<double>
   QuinticSpline out;
   out.knots_ = x;
   std::size_t a = 0;
-  used.push_back(x.size() - 1);
-  for (const std::size_t e : used) {
-    const auto first = static_cast<std::ptrdiff_t>(a), last = static_cast<std::ptrdiff_t>(e + 1);
+  used.push_back(x.size());
+  for (const std::size_t e : used) {  // the piece of points a … e − 1 (and the last: a … n − 1)
+    const auto first = static_cast<std::ptrdiff_t>(a), last = static_cast<std::ptrdiff_t>(e);
     const QuinticSpline piece(std::vector<double>(x.begin() + first, x.begin() + last),
                               std::vector<double>(y.begin() + first, y.begin() + last));
     out.coefficients_.insert(out.coefficients_.end(), piece.coefficients_.begin(),
                              piece.coefficients_.end());
+    if (e < x.size()) {  // its last polynomial, re-expanded about x[e − 1], up to the break
+      const std::array<double, 6>& c = piece.coefficients_.back();
+      const double h = x[e - 1] - x[e - 2];
+      constexpr double kFactorial[6] = {1, 1, 2, 6, 24, 120};
+      std::array<double, 6> shifted{};
+      for (int k = 0; k < 6; ++k)
+        shifted[static_cast<std::size_t>(k)] =
+            detail::polynomial_derivative(c, h, k) / kFactorial[k];
+      out.coefficients_.push_back(shifted);
+    }
     a = e;
   }
   used.pop_back();

@@ -203,12 +203,15 @@ class AnalyticProfile {
     return j;
   }
   const std::vector<Section>& sections() const { return sections_; }
-  // The junctions [m] where the curvature (or the slope) jumps: F'' of the two sections differs
-  // by more than 1e-6 of the larger (and 1e-9 1/mm). sample(step, true) lists them as the
-  // points' breaks, where the spline of the points is split (QuinticSpline): one C4 spline
-  // across such a junction rings. Arc/line and arc/arc junctions are breaks, C4 blends are not.
-  // Where the published sections do not meet in value (EN 15302: up to 5e-4 mm), the piece on
-  // the left of a break still rings, from the junction point's value (the right section's).
+  // The junctions [m] where the curve is C1 and its curvature jumps: F'' of the two sections
+  // differs by more than 1e-6 of the larger (and 1e-9 1/mm), the slopes by at most 1e-5.
+  // sample(step, true) lists them as the points' breaks, where the spline of the points is
+  // split (QuinticSpline): one C4 spline across such a junction rings. Tangent arc/line and
+  // arc/arc junctions are breaks; C4 blends are not, and neither are kinks (a slope jump, as
+  // the EN 15302 wheels have at s = -29.9, 30 and 60 mm): the spline rounds a kink over a
+  // sample spacing, as the EN 15302 reference computations do (their Δr jump at y = 6.55 mm
+  // of wheel I on rail A is the contact crossing the rounded kink at s = -29.92 mm; with a
+  // sharp kink the contact would rest on the corner and not jump).
   std::vector<double> curvature_breaks() const {
     std::vector<double> out = curvature_breaks_mm();
     for (double& b : out) b /= 1000.0;
@@ -221,8 +224,8 @@ class AnalyticProfile {
       const double left = sections_[i - 1].second_derivative_mm(j),
                    right = sections_[i].second_derivative_mm(j);
       const double slope_jump = std::abs(sections_[i].slope(j) - sections_[i - 1].slope(j));
-      if (std::abs(right - left) > 1e-6 * std::max(std::abs(left), std::abs(right)) + 1e-9 ||
-          slope_jump > 1e-9)
+      if (std::abs(right - left) > 1e-6 * std::max(std::abs(left), std::abs(right)) + 1e-9 &&
+          slope_jump <= 1e-5)
         out.push_back(j);
     }
     return out;

@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "wheelset/profile_io.hpp"
+#include "wheelset/standard_profiles.hpp"
 
 namespace {
 
@@ -195,6 +196,46 @@ TEST(ContactFunctionsLocal, ConeOnKnifeEdge) {
       // Local coordinates: wheel_s is χ itself.
       EXPECT_DOUBLE_EQ(p.wheel_s[static_cast<std::size_t>(side)], p.state.chi(side));
     }
+  }
+}
+
+// With the S1002 and 60E1 splines split where their curvature jumps (the exact arcs, no
+// ringing), the contact reaches the flange face at 1:20 through a fold whose competing dent
+// exists only within a fraction of a micrometre of y: from the table point before it, Newton
+// lands directly on the flange face at the next one, and neither point shows a penetration. The
+// table must still report it as a jump, at the same y as a ten times finer table (the second
+// method), and between jumps the contact must slide by less than 1 mm per 0.01 mm step.
+TEST(ContactFunctionsFold, JumpHoppedByNewtonBetweenTablePointsIsReported) {
+  TrackSetup setup;
+  setup.rail_inclination = 1.0 / 20.0;
+  const Track track(ProfileCurve::from_points(standard::S1002Wheel().sample(1e-4, true)),
+                    ProfileCurve::from_points(standard::Rail60E1().sample(1e-4, true)), setup);
+  const ContactFunctions functions(track, find_centred_contact(track));
+  const auto jumps_near = [](const ContactFunctionTable& t, double y) {
+    std::vector<double> out;
+    for (const auto& j : t.jumps)
+      if (std::abs(j.lateral - y) < 2e-5) out.push_back(j.lateral);
+    return out;
+  };
+  const ContactFunctionTable coarse = functions.table(0.0064, 1e-5);
+  const ContactFunctionTable fine = functions.table(0.0064, 1e-6);
+  ASSERT_TRUE(coarse.stopped.empty()) << coarse.stopped;
+  ASSERT_TRUE(fine.stopped.empty()) << fine.stopped;
+  const std::vector<double> a = jumps_near(coarse, 6.3712e-3), b = jumps_near(fine, 6.3712e-3);
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_NEAR(a[0], b[0], 1e-6);
+  for (std::size_t k = 1; k < coarse.points.size(); ++k) {
+    bool jump_between = false;
+    for (const auto& j : coarse.jumps)
+      jump_between = jump_between || (j.lateral > coarse.points[k - 1].lateral - 1e-9 &&
+                                      j.lateral < coarse.points[k].lateral + 1e-9);
+    if (jump_between) continue;
+    for (int side = 0; side < 2; ++side)
+      EXPECT_LT(std::abs(coarse.points[k].wheel_s[static_cast<std::size_t>(side)] -
+                         coarse.points[k - 1].wheel_s[static_cast<std::size_t>(side)]),
+                1e-3)
+          << "y = " << coarse.points[k].lateral;
   }
 }
 

@@ -709,6 +709,21 @@ TEST(StandardProfileBreaks, ArcJunctionsOfS1002AndTheC4BlendsAreNot) {
   EXPECT_TRUE(wheel.sample(1e-4).breaks.empty());
 }
 
+// Kinks (a jump of slope) are not breaks: the spline rounds them, as the EN 15302 reference
+// computations do. Wheel I has kinks at s = -29.9231, 30 and 60 mm (slope jumps of 3.6e-3, 0.067
+// and 0.93 between the published sections) and tangent arc junctions at -62.7647 and -49.6625.
+TEST(StandardProfileBreaks, KinksAreNotBreaks) {
+  const En15302Wheel wheel(En15302Wheel::Variant::I);
+  const std::vector<double> b = wheel.curvature_breaks();
+  for (const double kink : {-29.9231, 30.0, 60.0})
+    for (const double x : b) EXPECT_GT(std::abs(x / mm - kink), 1e-6) << kink;
+  for (const double arc : {-62.7647, -49.6625})
+    EXPECT_EQ(
+        std::count_if(b.begin(), b.end(), [&](double x) { return std::abs(x / mm - arc) < 1e-6; }),
+        1)
+        << arc;
+}
+
 TEST(StandardProfileBreaks, SplitSplineFollowsTheExactCurvatureOf60E1) {
   const Rail60E1 rail;
   const auto with = rail.sample(1e-4, true), without = rail.sample(1e-4);
