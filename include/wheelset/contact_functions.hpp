@@ -229,19 +229,25 @@ class ContactFunctions {
         state = switched;
         continue;
       }
-      ContactJump jump;
-      jump.lateral = 0.5 * (lo + hi);
-      jump.side = side;
-      jump.from_wheel_s = wheel_s(side, at_lo.chi(side));
-      jump.to_wheel_s = wheel_s(side, switched.chi(side));
-      jump.from_rail_y = rail_y(side, at_lo.gamma(side));
-      jump.to_rail_y = rail_y(side, switched.gamma(side));
-      jumps.push_back(jump);
+      jumps.push_back(make_jump(0.5 * (lo + hi), side, at_lo, switched));
       state = switched;  // continue from the new branch toward `lateral`
     }
     why = "more than 4 contact jumps within one step at y = " + std::to_string(lateral * 1e3) +
           " mm: reduce the step";
     return false;
+  }
+
+  // The jump of `side` at `lateral` from the contact `from` to `to`.
+  ContactJump make_jump(double lateral, int side, const ContactState& from,
+                        const ContactState& to) const {
+    ContactJump jump;
+    jump.lateral = lateral;
+    jump.side = side;
+    jump.from_wheel_s = wheel_s(side, from.chi(side));
+    jump.to_wheel_s = wheel_s(side, to.chi(side));
+    jump.from_rail_y = rail_y(side, from.gamma(side));
+    jump.to_rail_y = rail_y(side, to.gamma(side));
+    return jump;
   }
 
   // Newton from the warm start can land beyond a fold on the competing branch when the competing
@@ -274,14 +280,7 @@ class ContactFunctions {
       }
     }
     if (std::abs(at_hi.chi(side) - at_lo.chi(side)) < options_.min_jump) return false;
-    ContactJump jump;
-    jump.lateral = 0.5 * (lo + hi);
-    jump.side = side;
-    jump.from_wheel_s = wheel_s(side, at_lo.chi(side));
-    jump.to_wheel_s = wheel_s(side, at_hi.chi(side));
-    jump.from_rail_y = rail_y(side, at_lo.gamma(side));
-    jump.to_rail_y = rail_y(side, at_hi.gamma(side));
-    jumps.push_back(jump);
+    jumps.push_back(make_jump(0.5 * (lo + hi), side, at_lo, at_hi));
     state = trial;
     last_check_ = competing_contacts(solver_.geometry(), trial, options_.global);
     return true;
