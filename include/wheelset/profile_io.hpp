@@ -24,8 +24,9 @@
 //  - Breaks: a comment line `# breaks: v1, v2, ...` (lateral values in the file's units,
 //    separated by commas or blanks; several such lines add up) lists points where the curve is
 //    only C1 or C0 (ProfilePoints::breaks; the spline is split there). Each value must repeat
-//    the lateral value of a point of the file (to 1e-9 of its unit). wheelset-profiles writes
-//    them at the junctions of the standard profiles where the curvature jumps.
+//    the lateral value of a point of the file (to 1e-9 of its unit). AnalyticProfile::sample(
+//    step, true) gives the junctions of a standard profile where the curvature jumps (the
+//    bundled profiles/ do not carry them yet: README, "Known limits").
 //  - Header: the first line that is not blank or a comment is a header, and is skipped, if none of
 //    its fields is a number, not even one with a decimal comma (e.g. `s_mm,F_mm`). Only that line
 //    may be a header.

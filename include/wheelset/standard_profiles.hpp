@@ -217,6 +217,7 @@ class AnalyticProfile {
     for (double& b : out) b /= 1000.0;
     return out;
   }
+  // The same in mm (exactly the sections' begin_mm).
   std::vector<double> curvature_breaks_mm() const {
     std::vector<double> out;
     for (std::size_t i = 1; i < sections_.size(); ++i) {
