@@ -58,18 +58,16 @@ class QuinticSpline {
   // Interpolates the points (at least 6, lateral strictly increasing).
   QuinticSpline(const std::vector<double>& x, const std::vector<double>& y) { fit(x, y); }
 
-  // The same, split at `breaks` (lateral positions, each one of the x): the spline is fitted
-  // separately on each piece, with not-a-knot ends, and its curvature may jump at a break. For
-  // curves joined with a jump of curvature (the arcs and lines of standard profiles, a kink of
-  // a measured one): one C4 spline across such a joint rings, with errors of the order of the
-  // curvature itself next to the 60E1 R300/R80 junction. The point at a break belongs to the
-  // piece on its right (a junction point carries the value of the section that starts there);
-  // the piece on the left is fitted up to the point before and its last polynomial continues
-  // to the break. So the spline is C0 and C1 at a break to interpolation accuracy where the
-  // data are, and a value step of the data there (published sections that do not quite meet)
-  // stays a step instead of ringing through the left piece. A break that would leave a piece
-  // of fewer than 6 points is not used (breaks() lists the ones used). At a break the spline
-  // evaluates to the piece on its right.
+  // The same, split at `breaks` (lateral positions, each one of the x): C0 and C1 there (to
+  // rounding), and the curvature may jump. For curves joined with a jump of curvature (the arcs
+  // and lines of standard profiles): one C4 spline across such a joint rings, with errors of the
+  // order of the curvature itself next to the 60E1 R300/R80 junction. Each piece is fitted on
+  // its own points (neighbours share the break's point) with not-a-knot ends; the slope of the
+  // piece with the larger |y''| at the break is then matched to the other's by a quintic
+  // correction on its segment next to the break (with_break_indices()). A value step of the
+  // data at a break (published sections that do not quite meet) rings through the pieces. A
+  // break that would leave a piece of fewer than 6 points is not used (breaks() lists the ones
+  // used). At a break the spline evaluates to the piece on its right.
   QuinticSpline(const std::vector<double>& x, const std::vector<double>& y,
                 const std::vector<double>& breaks);
   // The same with the breaks given as indices of the points.
@@ -472,38 +470,65 @@ inline QuinticSpline QuinticSpline::with_break_indices(const std::vector<double>
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
   // Keep a break only if it leaves at least 6 points on both sides of it (to the last kept one;
-  // the break's own point on the right).
+  // the break's point belongs to both).
   std::vector<std::size_t> used;
   std::size_t start = 0;
   for (const std::size_t b : breaks)
-    if (b >= start + 6 && b + 5 < x.size()) {
+    if (b >= start + 5 && b + 5 < x.size()) {
       used.push_back(b);
       start = b;
     }
   if (used.empty()) return QuinticSpline(x, y);
+  // Piece p holds the points bounds[p] … bounds[p + 1]; neighbours share the break's point (C0).
+  std::vector<std::size_t> bounds{0};
+  bounds.insert(bounds.end(), used.begin(), used.end());
+  bounds.push_back(x.size() - 1);
+  const std::size_t m = bounds.size() - 1;
+  std::vector<std::vector<std::array<double, 6>>> final(m);
+  for (std::size_t p = 0; p < m; ++p) {
+    const auto first = static_cast<std::ptrdiff_t>(bounds[p]),
+               last = static_cast<std::ptrdiff_t>(bounds[p + 1] + 1);
+    final[p] = QuinticSpline(std::vector<double>(x.begin() + first, x.begin() + last),
+                             std::vector<double>(y.begin() + first, y.begin() + last))
+                   .coefficients_;
+  }
+  // C1: the two pieces' slopes at a break differ by their interpolation errors. The piece with
+  // the smaller |y''| there (the line next to an arc, the larger radius of two arcs: its end
+  // slope is the more accurate) is the reference; the segment of the other piece next to the
+  // break gets the quintic c with c = c'' = 0 at both of its knots, c' = 0 at the far one and c'
+  // = the slope difference at the break. Values at the knots, the curvature at the break and C2
+  // at the segment's other knot are kept. c = δ h q(t), q(t) = t − 6t³ + 8t⁴ − 3t⁵, t the
+  // distance from the break over the segment length h.
+  constexpr double kQ[6] = {0.0, 1.0, 0.0, -6.0, 8.0, -3.0};
+  for (std::size_t k = 0; k + 1 < m; ++k) {
+    std::array<double, 6>& left = final[k].back();
+    std::array<double, 6>& right = final[k + 1].front();
+    const double hl = x[bounds[k + 1]] - x[bounds[k + 1] - 1];
+    const double hr = x[bounds[k + 1] + 1] - x[bounds[k + 1]];
+    const double left_slope = detail::polynomial_derivative(left, hl, 1);
+    const double left_curvature = std::abs(detail::polynomial_derivative(left, hl, 2));
+    const double delta = left_slope - right[1];  // correction of the right piece
+    if (left_curvature <= std::abs(2.0 * right[2])) {
+      // Right piece, u = t hr from the break: c(u) = δ Σ kQ[j] u^j / hr^(j−1).
+      for (int j = 1; j < 6; ++j)
+        right[static_cast<std::size_t>(j)] += delta * kQ[j] / std::pow(hr, j - 1);
+    } else {
+      // Left piece, t = (hl − u) / hl: c(u) = −δ' hl q((hl − u)/hl) with δ' = −δ the correction
+      // of its slope, i.e. c(u) = δ Σ kQ[j] (hl − u)^j / hl^(j−1), expanded in powers of u.
+      for (int j = 1; j < 6; ++j) {
+        double binomial = 1.0;  // C(j, i)
+        for (int i = 0; i <= j; ++i) {
+          const double term = delta * kQ[j] / std::pow(hl, j - 1) * binomial * std::pow(hl, j - i) *
+                              ((i % 2) ? -1.0 : 1.0);
+          left[static_cast<std::size_t>(i)] += term;
+          binomial = binomial * (j - i) / (i + 1);
+        }
+      }
+    }
+  }
   QuinticSpline out;
   out.knots_ = x;
-  std::size_t a = 0;
-  used.push_back(x.size());
-  for (const std::size_t e : used) {  // the piece of points a … e − 1 (and the last: a … n − 1)
-    const auto first = static_cast<std::ptrdiff_t>(a), last = static_cast<std::ptrdiff_t>(e);
-    const QuinticSpline piece(std::vector<double>(x.begin() + first, x.begin() + last),
-                              std::vector<double>(y.begin() + first, y.begin() + last));
-    out.coefficients_.insert(out.coefficients_.end(), piece.coefficients_.begin(),
-                             piece.coefficients_.end());
-    if (e < x.size()) {  // its last polynomial, re-expanded about x[e − 1], up to the break
-      const std::array<double, 6>& c = piece.coefficients_.back();
-      const double h = x[e - 1] - x[e - 2];
-      constexpr double kFactorial[6] = {1, 1, 2, 6, 24, 120};
-      std::array<double, 6> shifted{};
-      for (int k = 0; k < 6; ++k)
-        shifted[static_cast<std::size_t>(k)] =
-            detail::polynomial_derivative(c, h, k) / kFactorial[k];
-      out.coefficients_.push_back(shifted);
-    }
-    a = e;
-  }
-  used.pop_back();
+  for (const auto& c : final) out.coefficients_.insert(out.coefficients_.end(), c.begin(), c.end());
   out.break_indices_ = used;
   for (const std::size_t b : used) out.breaks_.push_back(x[b]);
   out.build_buckets();

@@ -735,6 +735,30 @@ TEST(StandardProfileBreaks, SplitSplineFollowsTheExactCurvatureOf60E1) {
   }
 }
 
+// C0 and C1 at every break to rounding (so the contact equations are continuous there), and
+// the curvature on each side that of the section on that side.
+TEST(StandardProfileBreaks, SplitSplineIsC1AtTheBreaksOfS1002And60E1) {
+  const S1002Wheel wheel;
+  const Rail60E1 rail;
+  for (const AnalyticProfile* p :
+       {static_cast<const AnalyticProfile*>(&wheel), static_cast<const AnalyticProfile*>(&rail)}) {
+    const wheelset::ProfileCurve c = wheelset::ProfileCurve::from_points(p->sample(1e-4, true));
+    for (const double b : p->curvature_breaks()) {
+      const double left = std::nextafter(b, -1.0);
+      EXPECT_NEAR(c.value(left), c.value(b), 1e-15) << p->name() << " " << b / mm;
+      EXPECT_NEAR(c.derivative(left, 1), c.derivative(b, 1), 1e-11) << p->name() << " " << b / mm;
+      EXPECT_NEAR(c.derivative(b, 1), p->slope(b), 1e-6 * std::max(1.0, std::abs(p->slope(b))))
+          << p->name() << " " << b / mm;
+      // 10 µm either side, the curvature is that of the section there.
+      for (const double x : {b - 1e-5, b + 1e-5}) {
+        const double exact = p->second_derivative(x);
+        EXPECT_NEAR(c.derivative(x, 2), exact, 2e-2 * std::max(1.0, std::abs(exact)))
+            << p->name() << " " << x / mm;
+      }
+    }
+  }
+}
+
 TEST(StandardProfileBreaks, SplitSplineFollowsTheExactCurvatureOfS1002) {
   const S1002Wheel wheel;
   const auto with = wheel.sample(1e-4, true), without = wheel.sample(1e-4);
