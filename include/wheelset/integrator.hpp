@@ -422,6 +422,13 @@ class KinematicIntegrator {
     double previous = std::numeric_limits<double>::infinity();
     std::array<double, 2> curvature{};
     bool refreshed = false;  // a fresh Jacobian after a stale one failed to contract
+    const auto apply = [&](const Vector10<double>& step) {  // X −= step (with y given, slot 0 is ϑ)
+      s.X -= step;
+      if (lateral) {
+        s.X[kLateral] = q;
+        s.roll -= step[kLateral];
+      }
+    };
     for (s.iterations = 0; s.iterations < 8; ++s.iterations) {
       solver_.evaluate(s, lateral, F, J, &curvature);
       s.residual = F.cwiseAbs().maxCoeff();
@@ -439,13 +446,7 @@ class KinematicIntegrator {
         // the contact far more accurately than 1e-12 at rtol 1e-10 of small amplitudes.
         if (chord_valid_) {
           const Vector10<double> step = detail::lu_solve(chord_, F);
-          if (step.allFinite()) {
-            s.X -= step;
-            if (lateral) {
-              s.X[kLateral] = q;
-              s.roll -= step[kLateral];
-            }
-          }
+          if (step.allFinite()) apply(step);
         }
         // The gap curvature (a minimum, not a maximum) at the state before that last step: it
         // moved by less than the solver's tolerance.
@@ -461,11 +462,7 @@ class KinematicIntegrator {
       previous = s.residual;
       const Vector10<double> step = detail::lu_solve(chord_, F);
       if (!step.allFinite()) return full();
-      s.X -= step;
-      if (lateral) {  // slot 0 holds ϑ
-        s.X[kLateral] = q;
-        s.roll -= step[kLateral];
-      }
+      apply(step);
     }
     return full();
   }

@@ -97,7 +97,11 @@ class QuinticSpline {
   double upper() const { return knots_.back(); }
   const std::vector<double>& knots() const { return knots_; }
   // The knots where the spline is split (increasing; empty: one C4 spline).
-  const std::vector<double>& breaks() const { return breaks_; }
+  std::vector<double> breaks() const {
+    std::vector<double> out;
+    for (const std::size_t i : break_indices_) out.push_back(knots_[i]);
+    return out;
+  }
   // Indices into knots() of the breaks.
   const std::vector<std::size_t>& break_indices() const { return break_indices_; }
   // Polynomial coefficients of segment i in powers of (x − x_i).
@@ -126,7 +130,6 @@ class QuinticSpline {
   void build_buckets();
 
   std::vector<double> knots_;
-  std::vector<double> breaks_;
   std::vector<std::size_t> break_indices_;
   std::vector<std::array<double, 6>> coefficients_;
   std::vector<std::size_t> bucket_;  // bucket_[b]: the segment at knots_.front() + b / scale
@@ -479,58 +482,54 @@ inline QuinticSpline QuinticSpline::with_break_indices(const std::vector<double>
       start = b;
     }
   if (used.empty()) return QuinticSpline(x, y);
-  // Piece p holds the points bounds[p] … bounds[p + 1]; neighbours share the break's point (C0).
-  std::vector<std::size_t> bounds{0};
-  bounds.insert(bounds.end(), used.begin(), used.end());
-  bounds.push_back(x.size() - 1);
-  const std::size_t m = bounds.size() - 1;
-  std::vector<std::vector<std::array<double, 6>>> final(m);
-  for (std::size_t p = 0; p < m; ++p) {
-    const auto first = static_cast<std::ptrdiff_t>(bounds[p]),
-               last = static_cast<std::ptrdiff_t>(bounds[p + 1] + 1);
-    final[p] = QuinticSpline(std::vector<double>(x.begin() + first, x.begin() + last),
-                             std::vector<double>(y.begin() + first, y.begin() + last))
-                   .coefficients_;
+  // Each piece is fitted on its own points, from the last kept break (or the first point) to the
+  // next (or the last point); neighbours share the break's point (C0). Segment i of the result
+  // starts at knot i, as for one spline.
+  QuinticSpline out;
+  out.knots_ = x;
+  out.break_indices_ = used;
+  std::size_t first = 0;
+  used.push_back(x.size() - 1);
+  for (const std::size_t last : used) {
+    const QuinticSpline piece(
+        std::vector<double>(x.begin() + static_cast<std::ptrdiff_t>(first),
+                            x.begin() + static_cast<std::ptrdiff_t>(last + 1)),
+        std::vector<double>(y.begin() + static_cast<std::ptrdiff_t>(first),
+                            y.begin() + static_cast<std::ptrdiff_t>(last + 1)));
+    out.coefficients_.insert(out.coefficients_.end(), piece.coefficients_.begin(),
+                             piece.coefficients_.end());
+    first = last;
   }
   // C1: the two pieces' slopes at a break differ by their interpolation errors. The piece with
   // the smaller |y''| there (the line next to an arc, the larger radius of two arcs: its end
   // slope is the more accurate) is the reference; the segment of the other piece next to the
   // break gets the quintic c with c = c'' = 0 at both of its knots, c' = 0 at the far one and c'
-  // = the slope difference at the break. Values at the knots, the curvature at the break and C2
-  // at the segment's other knot are kept. c = δ h q(t), q(t) = t − 6t³ + 8t⁴ − 3t⁵, t the
+  // = the slope difference δ at the break. Values at the knots, the curvature at the break and
+  // C2 at the segment's other knot are kept. c = δ h q(t), q(t) = t − 6t³ + 8t⁴ − 3t⁵, t the
   // distance from the break over the segment length h.
   constexpr double kQ[6] = {0.0, 1.0, 0.0, -6.0, 8.0, -3.0};
-  for (std::size_t k = 0; k + 1 < m; ++k) {
-    std::array<double, 6>& left = final[k].back();
-    std::array<double, 6>& right = final[k + 1].front();
-    const double hl = x[bounds[k + 1]] - x[bounds[k + 1] - 1];
-    const double hr = x[bounds[k + 1] + 1] - x[bounds[k + 1]];
-    const double left_slope = detail::polynomial_derivative(left, hl, 1);
-    const double left_curvature = std::abs(detail::polynomial_derivative(left, hl, 2));
-    const double delta = left_slope - right[1];  // correction of the right piece
-    if (left_curvature <= std::abs(2.0 * right[2])) {
-      // Right piece, u = t hr from the break: c(u) = δ Σ kQ[j] u^j / hr^(j−1).
+  for (const std::size_t b : out.break_indices_) {
+    std::array<double, 6>& left = out.coefficients_[b - 1];  // segment [x_{b-1}, x_b]
+    std::array<double, 6>& right = out.coefficients_[b];     // segment [x_b, x_{b+1}]
+    const double hl = x[b] - x[b - 1], hr = x[b + 1] - x[b];
+    const double delta = detail::polynomial_derivative(left, hl, 1) - right[1];
+    if (std::abs(detail::polynomial_derivative(left, hl, 2)) <= std::abs(2.0 * right[2])) {
+      // The right piece, u = t hr: c(u) = δ Σ_j kQ[j] u^j / hr^(j−1).
       for (int j = 1; j < 6; ++j)
         right[static_cast<std::size_t>(j)] += delta * kQ[j] / std::pow(hr, j - 1);
     } else {
-      // Left piece, t = (hl − u) / hl: c(u) = −δ' hl q((hl − u)/hl) with δ' = −δ the correction
-      // of its slope, i.e. c(u) = δ Σ kQ[j] (hl − u)^j / hl^(j−1), expanded in powers of u.
+      // The left piece, t = (hl − u) / hl, slope correction −δ: c(u) = δ Σ_j kQ[j] (hl − u)^j /
+      // hl^(j−1) = δ Σ_j kQ[j] Σ_i C(j, i) (−1)^i hl^(1−i) u^i.
       for (int j = 1; j < 6; ++j) {
         double binomial = 1.0;  // C(j, i)
         for (int i = 0; i <= j; ++i) {
-          const double term = delta * kQ[j] / std::pow(hl, j - 1) * binomial * std::pow(hl, j - i) *
-                              ((i % 2) ? -1.0 : 1.0);
-          left[static_cast<std::size_t>(i)] += term;
+          left[static_cast<std::size_t>(i)] +=
+              delta * kQ[j] * binomial * ((i % 2) ? -1.0 : 1.0) * std::pow(hl, 1 - i);
           binomial = binomial * (j - i) / (i + 1);
         }
       }
     }
   }
-  QuinticSpline out;
-  out.knots_ = x;
-  for (const auto& c : final) out.coefficients_.insert(out.coefficients_.end(), c.begin(), c.end());
-  out.break_indices_ = used;
-  for (const std::size_t b : used) out.breaks_.push_back(x[b]);
   out.build_buckets();
   return out;
 }

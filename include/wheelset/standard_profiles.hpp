@@ -217,20 +217,6 @@ class AnalyticProfile {
     for (double& b : out) b /= 1000.0;
     return out;
   }
-  // The same in mm (exactly the sections' begin_mm).
-  std::vector<double> curvature_breaks_mm() const {
-    std::vector<double> out;
-    for (std::size_t i = 1; i < sections_.size(); ++i) {
-      const double j = sections_[i].begin_mm;
-      const double left = sections_[i - 1].second_derivative_mm(j),
-                   right = sections_[i].second_derivative_mm(j);
-      const double slope_jump = std::abs(sections_[i].slope(j) - sections_[i - 1].slope(j));
-      if (std::abs(right - left) > 1e-6 * std::max(std::abs(left), std::abs(right)) + 1e-9 &&
-          slope_jump <= 1e-5)
-        out.push_back(j);
-    }
-    return out;
-  }
 
   // Profile height [m] at the lateral position [m]; NaN outside the domain.
   double height(double lateral_m) const {
@@ -288,6 +274,20 @@ class AnalyticProfile {
   }
 
  private:
+  // curvature_breaks() in mm (exactly the sections' begin_mm).
+  std::vector<double> curvature_breaks_mm() const {
+    std::vector<double> out;
+    for (std::size_t i = 1; i < sections_.size(); ++i) {
+      const double j = sections_[i].begin_mm;
+      const double left = sections_[i - 1].second_derivative_mm(j),
+                   right = sections_[i].second_derivative_mm(j);
+      const double slope_jump = std::abs(sections_[i].slope(j) - sections_[i - 1].slope(j));
+      if (std::abs(right - left) > 1e-6 * std::max(std::abs(left), std::abs(right)) + 1e-9 &&
+          slope_jump <= 1e-5)
+        out.push_back(j);
+    }
+    return out;
+  }
   static double nan() { return std::numeric_limits<double>::quiet_NaN(); }
   // [mm]: absorbs the m <-> mm rounding at the domain ends and at the junctions (a point this
   // close below a junction belongs to the section that starts there)
