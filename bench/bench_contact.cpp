@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "wheelset/contact_functions.hpp"
-#include "wheelset/profile_io.hpp"
+#include "wheelset/contact/functions.hpp"
+#include "wheelset/io/csv.hpp"
 
 namespace {
 
@@ -43,7 +43,7 @@ void pose_solve(benchmark::State& state, const ContactGeometry& g, double roll) 
   }
 }
 void BM_PoseSolveWarmS1002(benchmark::State& state) {
-  pose_solve(state, ContactGeometry::from_centred_contact(s1002().centred), 2e-6);
+  pose_solve(state, symmetric_geometry(s1002().centred), 2e-6);
 }
 BENCHMARK(BM_PoseSolveWarmS1002);
 void BM_PoseSolveWarmAnalytic(benchmark::State& state) {
@@ -52,7 +52,7 @@ void BM_PoseSolveWarmAnalytic(benchmark::State& state) {
 BENCHMARK(BM_PoseSolveWarmAnalytic);
 
 void BM_ResidualAndJacobianS1002(benchmark::State& state) {
-  const ContactSolver solver(ContactGeometry::from_centred_contact(s1002().centred));
+  const ContactSolver solver(symmetric_geometry(s1002().centred));
   const ContactState s = solver.solve(1e-3, 2e-6);
   Vector10<double> F;
   Eigen::Matrix<double, 10, 10> J;
@@ -64,7 +64,7 @@ void BM_ResidualAndJacobianS1002(benchmark::State& state) {
 BENCHMARK(BM_ResidualAndJacobianS1002);
 
 void BM_GlobalCheckS1002(benchmark::State& state) {
-  const ContactGeometry g = ContactGeometry::from_centred_contact(s1002().centred);
+  const ContactGeometry g = symmetric_geometry(s1002().centred);
   const ContactSolver solver(g);
   const ContactState s = solver.solve_at_lateral(-3e-3, 0.0);
   for (auto _ : state) benchmark::DoNotOptimize(competing_contacts(g, s));

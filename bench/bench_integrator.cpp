@@ -11,8 +11,9 @@
 
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include "wheelset/integrator.hpp"
-#include "wheelset/profile_io.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/motion/integrator.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 namespace {
 
@@ -23,7 +24,7 @@ const std::string kDir = WHEELSET_PROFILE_DIR;
 ContactGeometry s1002() {
   const Track track(ProfileCurve::from_points(read_profile_csv(kDir + "/S1002.csv")),
                     ProfileCurve::from_points(read_profile_csv(kDir + "/UIC60.csv")), TrackSetup{});
-  return ContactGeometry::from_centred_contact(find_centred_contact(track));
+  return symmetric_geometry(find_centred_contact(track));
 }
 
 ContactGeometry analytic() {

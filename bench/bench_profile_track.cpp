@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "wheelset/profile_io.hpp"
-#include "wheelset/track.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 namespace {
 

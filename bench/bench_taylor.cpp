@@ -5,8 +5,9 @@
 
 #include <string>
 
-#include "wheelset/profile_io.hpp"
-#include "wheelset/taylor.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/motion/taylor.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 namespace {
 
@@ -18,7 +19,7 @@ const ContactGeometry& s1002() {
     const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
                       ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")),
                       TrackSetup{});
-    return ContactGeometry::from_centred_contact(find_centred_contact(track));
+    return symmetric_geometry(find_centred_contact(track));
   }();
   return g;
 }

@@ -7,8 +7,9 @@
 #include <string>
 #include <string_view>
 
-#include "wheelset/profile_cleaning.hpp"
-#include "wheelset/profile_formats.hpp"
+#include "wheelset/io/any.hpp"
+#include "wheelset/io/write.hpp"
+#include "wheelset/profile/smoothing.hpp"
 
 namespace wheelset_fuzz {
 

@@ -7,7 +7,8 @@
 #include <fstream>
 #include <string>
 
-#include "wheelset/profile_formats.hpp"
+#include "wheelset/io/any.hpp"
+#include "wheelset/io/write.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 3) {

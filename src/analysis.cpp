@@ -7,8 +7,9 @@
 #include <future>
 #include <iostream>
 
-#include "wheelset/profile_cleaning.hpp"
-#include "wheelset/profile_formats.hpp"
+#include "wheelset/io/any.hpp"
+#include "wheelset/io/write.hpp"
+#include "wheelset/profile/smoothing.hpp"
 
 namespace wheelset::cli {
 namespace {
@@ -62,7 +63,7 @@ void compute_asymmetric(const Options& o, Result& res,
   res.en15302 = independent_wheels_delta_r(*res.track, *res.track_right, kTableHalfWidth, 1e-4);
   res.conicity_source =
       "EN 15302 dr (independent wheels, no roll; left and right profiles as given)";
-  res.conicity = conicity_table(DeltaRFunction::from_table(res.en15302));
+  res.conicity = conicity_table(delta_r_function(res.en15302));
   res.warnings.push_back(
       "different left and right profiles: only the EN 15302 dr and conicity are computed; the "
       "exact 3D kinematics (contact functions, Taylor, CVODE) assume a symmetric pair");
@@ -115,7 +116,7 @@ SmoothingLevel smoothing_level(const CentredContact& c, double smoothing_mm, dou
 SmoothingLevel smoothing_level(const Track& track, const CentredContact& c, double smoothing_mm) {
   const DeltaRTable dr = independent_wheels_delta_r(track, track, 4e-3, 1e-4);
   return smoothing_level(c, smoothing_mm,
-                         equivalent_conicity(DeltaRFunction::from_table(dr), 3e-3).nonlinear);
+                         equivalent_conicity(delta_r_function(dr), 3e-3).nonlinear);
 }
 
 }  // namespace
@@ -178,7 +179,7 @@ Result compute(const Options& o,
     if (o.verbose)
       for (const auto& n : smoothing_notes) std::cerr << n << '\n';
     res.contact = find_centred_contact(*res.track);
-    res.geometry = ContactGeometry::from_centred_contact(res.contact);
+    res.geometry = symmetric_geometry(res.contact);
     res.warnings.insert(res.warnings.end(), res.contact.warnings.begin(),
                         res.contact.warnings.end());
     if (o.is_asymmetric()) {
@@ -235,7 +236,7 @@ Result compute(const Options& o,
     res.conicity = conicity_table(rigid_delta_r(res.functions));
   } else {
     res.en15302 = en15302.get();
-    res.conicity = conicity_table(DeltaRFunction::from_table(res.en15302));
+    res.conicity = conicity_table(delta_r_function(res.en15302));
     if (smoothing.valid()) {
       std::optional<SmoothingLevel> other = smoothing.get();
       if (other)

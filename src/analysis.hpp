@@ -8,14 +8,14 @@
 #include <vector>
 
 #include "local_profiles.hpp"
-#include "wheelset/conicity.hpp"
-#include "wheelset/contact_functions.hpp"
-#include "wheelset/integrator.hpp"
-#include "wheelset/linear_kinematics.hpp"
-#include "wheelset/profile_io.hpp"
-#include "wheelset/rolling_radius_difference.hpp"
-#include "wheelset/taylor.hpp"
-#include "wheelset/track.hpp"
+#include "wheelset/contact/functions.hpp"
+#include "wheelset/en15302/conicity.hpp"
+#include "wheelset/en15302/delta_r.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/motion/integrator.hpp"
+#include "wheelset/motion/linear.hpp"
+#include "wheelset/motion/taylor.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 namespace wheelset::cli {
 

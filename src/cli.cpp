@@ -219,6 +219,10 @@ int run_cli(int argc, char** argv) {
     return input_error(e.what());
   } catch (const OutputError& e) {
     return input_error(e.what());
+  } catch (const ComputationError& e) {
+    std::cerr << "wheelset-kin: the computation failed: " << e.what()
+              << " (not a problem of the input files; please report it with them)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "wheelset-kin: internal error: " << e.what()
               << " (please report this with the input files)\n";

@@ -17,7 +17,8 @@
 
 #include <string>
 
-#include "wheelset/contact.hpp"
+#include "wheelset/contact/global_check.hpp"
+#include "wheelset/contact/refine.hpp"
 
 namespace wheelset::cli {
 

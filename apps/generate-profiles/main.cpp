@@ -23,8 +23,8 @@
 #pragma GCC diagnostic ignored "-Wrestrict"
 #endif
 #include "wheelset/error.hpp"
-#include "wheelset/profile_io.hpp"
-#include "wheelset/standard_profiles.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/profile/standard.hpp"
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif

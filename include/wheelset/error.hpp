@@ -1,8 +1,13 @@
-// wheelset/error.hpp — the one exception type of the library.
+// wheelset/error.hpp — the library's exception types.
 //
-// Thrown at the boundaries (file readers, set-up validation) with a message that names the input
-// (file, line, value) and says what to do. Numerical routines in hot loops do not throw: they
-// return a status the caller must check.
+//  - InputError: what the user gave is wrong (a file, a line, a value, a set-up). Thrown at the
+//    boundaries (file readers, set-up validation) with a message that names the input and says
+//    what to do.
+//  - ComputationError: a computation failed that the input did not make fail (a solver library
+//    that cannot be set up, a result that cannot be computed); the message says what failed.
+// Misuse of the API (a precondition broken by the calling code) throws std::invalid_argument or
+// std::logic_error. Numerical routines in hot loops do not throw: they return a status the caller
+// must check (ContactStatus, Orbit::ok).
 #pragma once
 
 #include <stdexcept>
@@ -27,6 +32,11 @@ class InputError : public std::runtime_error {
     message.append(": ").append(problem);
     return message;
   }
+};
+
+class ComputationError : public std::runtime_error {
+ public:
+  explicit ComputationError(const std::string& message) : std::runtime_error(message) {}
 };
 
 }  // namespace wheelset

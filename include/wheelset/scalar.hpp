@@ -2,12 +2,14 @@
 // ceres::Jet (nested to any depth), as Sophus and Pinocchio do.
 //
 // value_of(x) returns the double value part; it is what piecewise code (spline segment choice,
-// branch decisions) must look at, while the arithmetic itself stays in the scalar type.
+// branch decisions) must look at, while the arithmetic itself stays in the scalar type. Only the
+// forward declaration of ceres::Jet is needed here (<ceres/jet_fwd.h>); code that instantiates a
+// Jet includes <ceres/jet.h> itself. Math functions inside the templates are called unqualified
+// after `using std::cos;` (and the like) in that template, so that argument-dependent lookup
+// finds the Jet and series overloads; nothing is added to the user's namespace.
 #pragma once
 
-#include <ceres/jet.h>
-
-#include <cmath>
+#include <ceres/jet_fwd.h>
 
 namespace wheelset {
 
@@ -19,14 +21,5 @@ template <typename T, int N>
 double value_of(const ceres::Jet<T, N>& x) {
   return value_of(x.a);
 }
-
-// Math functions found by argument-dependent lookup for Jets and from std for double.
-using std::abs;
-using std::atan;
-using std::atan2;
-using std::cos;
-using std::sin;
-using std::sqrt;
-using std::tan;
 
 }  // namespace wheelset

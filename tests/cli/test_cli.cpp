@@ -14,8 +14,8 @@
 
 #include <unistd.h>
 
-#include "wheelset/profile_io.hpp"
-#include "wheelset/track.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 namespace {
 

@@ -1,11 +1,14 @@
 // Tests of wheelset/conicity.hpp on Δr functions with known answers: a cone, Δr = 2 h y, has
 // tan γe = h by every method at every amplitude; S(y) is exact for piecewise-linear Δr; an
 // offset Δr (different wheel diameters) oscillates about its equilibrium with the same conicity.
-#include "wheelset/conicity.hpp"
+#include "wheelset/en15302/conicity.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_conicity {
 
 namespace {
 
@@ -56,3 +59,5 @@ TEST(Conicity, NoRestoringDeltaRIsRefused) {
 }
 
 }  // namespace
+
+}  // namespace test_conicity

@@ -3,13 +3,18 @@
 // the mirror symmetry (−ψ, −ϑ); the linear relation dy/dϑ = (d − h r)/h, which holds for any
 // profile pair (linearise the contact equations at the origin); a cone on a knife-edge rail, whose
 // contact equations reduce to four scalar equations solved here independently.
-#include "wheelset/contact.hpp"
+#include "wheelset/contact/global_check.hpp"
+#include "wheelset/contact/refine.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "wheelset/profile_io.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/track/centred_contact.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_contact {
 
 namespace {
 
@@ -30,7 +35,7 @@ ContactGeometry s1002_uic60() {
   const std::string dir = WHEELSET_PROFILE_DIR;
   const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
                     ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), TrackSetup{});
-  return ContactGeometry::from_centred_contact(find_centred_contact(track));
+  return symmetric_geometry(find_centred_contact(track));
 }
 
 TEST(Contact, OriginIsTheTrivialSolution) {
@@ -221,3 +226,5 @@ TEST(Contact, S1002OnUic60ContinuationInLateralDisplacement) {
 }
 
 }  // namespace
+
+}  // namespace test_contact

@@ -2,8 +2,10 @@
 // integrator). Counts every global operator new in this executable.
 #include <gtest/gtest.h>
 
-#include "wheelset/contact.hpp"
-#include "wheelset/profile_io.hpp"
+#include "wheelset/contact/global_check.hpp"
+#include "wheelset/contact/refine.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 #include "../support/allocation_counter.hpp"
 
@@ -15,7 +17,7 @@ TEST(ContactAllocation, WarmStartedSolveAndGlobalCheckDoNotAllocate) {
   const std::string dir = WHEELSET_PROFILE_DIR;
   const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
                     ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), TrackSetup{});
-  const ContactSolver solver(ContactGeometry::from_centred_contact(find_centred_contact(track)));
+  const ContactSolver solver(symmetric_geometry(find_centred_contact(track)));
   ContactState s = solver.solve(1e-3, 2e-6);
   ASSERT_TRUE(s.ok());
   const long before = allocations.load();

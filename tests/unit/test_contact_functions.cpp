@@ -1,7 +1,7 @@
 // Tests of wheelset/contact_functions.hpp: symmetry, branch continuity, jumps located where two
 // contacts touch at once (checked by an independent dense evaluation of the gap), no penetrating
 // state, flange-contact flag, the classical first-order contact lead.
-#include "wheelset/contact_functions.hpp"
+#include "wheelset/contact/functions.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "wheelset/profile_io.hpp"
-#include "wheelset/standard_profiles.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/profile/standard.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_contact_functions {
 
 namespace {
 
@@ -240,3 +243,5 @@ TEST(ContactFunctionsFold, JumpHoppedByNewtonBetweenTablePointsIsReported) {
 }
 
 }  // namespace
+
+}  // namespace test_contact_functions

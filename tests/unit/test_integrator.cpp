@@ -9,7 +9,7 @@
 //  - reversibility: the orbit closes, and its period does not depend on where it starts.
 // Amplitudes are small (yaw 2e-4 and 4e-4 rad) and Ω is extrapolated in A² (Richardson), so the
 // remaining O(A⁴) term is ~1e-14 relative; the integrator (rtol 1e-10) leaves ~1e-9.
-#include "wheelset/integrator.hpp"
+#include "wheelset/motion/integrator.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,8 +18,11 @@
 #include <utility>
 #include <vector>
 
-#include "wheelset/contact_tracker.hpp"
-#include "wheelset/linear_kinematics.hpp"
+#include "wheelset/contact/tracker.hpp"
+#include "wheelset/motion/linear.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_integrator {
 
 namespace {
 
@@ -271,3 +274,5 @@ TEST(Integrator, UnrolledLuSolveEqualsEigens) {
 }
 
 }  // namespace
+
+}  // namespace test_integrator

@@ -6,8 +6,9 @@
 #include <gtest/gtest.h>
 #include <nvector/nvector_serial.h>
 
-#include "wheelset/integrator.hpp"
-#include "wheelset/profile_io.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/motion/integrator.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 #include "../support/allocation_counter.hpp"
 
@@ -19,7 +20,7 @@ ContactGeometry s1002_uic60() {
   const std::string dir = WHEELSET_PROFILE_DIR;
   const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
                     ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), TrackSetup{});
-  return ContactGeometry::from_centred_contact(find_centred_contact(track));
+  return symmetric_geometry(find_centred_contact(track));
 }
 
 ContactGeometry analytic() {

@@ -2,13 +2,16 @@
 // the Klingel closed form ψ̇ = −ω tan ϑ cos ψ for a cone on knife-edge rails (model notes);
 // ẏ, ż against finite differences of the holonomic solution y(ψ, ϑ), z(ψ, ϑ) (pose solver);
 // the linear coefficients a01 = −E_r/(E_r − E_w) and b10 = h r/d of the model notes.
-#include "wheelset/kinematics.hpp"
+#include "wheelset/motion/rates.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "wheelset/profile_io.hpp"
+#include "wheelset/io/csv.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_kinematics {
 
 namespace {
 
@@ -104,3 +107,5 @@ TEST(Kinematics, JetsFlowThrough) {
 }
 
 }  // namespace
+
+}  // namespace test_kinematics

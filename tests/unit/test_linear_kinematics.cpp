@@ -1,12 +1,15 @@
 // Tests of wheelset/linear_kinematics.hpp against the reference values of the model notes
 // (../shared/docs/model.md: symbolic implicit differentiation and high-precision numerics) and
 // Klingel's closed form.
-#include "wheelset/linear_kinematics.hpp"
+#include "wheelset/motion/linear.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_linear_kinematics {
 
 namespace {
 
@@ -49,3 +52,5 @@ TEST(LinearKinematics, PenetratingCurvatureOrderIsNotOscillatory) {
 }
 
 }  // namespace
+
+}  // namespace test_linear_kinematics

@@ -1,6 +1,6 @@
 // Tests of wheelset/profile.hpp: spline accuracy against analytic curves (closed-form derivatives),
 // the smoothing filter's transfer function, analytic profile types, Jet evaluation.
-#include "wheelset/profile.hpp"
+#include "wheelset/profile/curve.hpp"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
@@ -9,6 +9,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_profile {
 
 namespace {
 
@@ -300,3 +303,5 @@ TEST(QuinticSpline, BreakMustBeOneOfThePoints) {
   EXPECT_THROW(QuinticSpline(x, y, {0.0105}), wheelset::InputError);
   EXPECT_NO_THROW(QuinticSpline(x, y, {x[9]}));
 }
+
+}  // namespace test_profile

@@ -8,7 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "wheelset/profile_cleaning.hpp"
+#include "wheelset/profile/smoothing.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_profile_cleaning {
 
 namespace {
 
@@ -224,3 +227,5 @@ TEST(CleanProfile, Errors) {
 }
 
 }  // namespace
+
+}  // namespace test_profile_cleaning

@@ -15,8 +15,12 @@
 #include <utility>
 #include <vector>
 
-#include "wheelset/profile_formats.hpp"
-#include "wheelset/profile_io.hpp"
+#include "wheelset/io/any.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/io/write.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_profile_formats {
 
 namespace {
 
@@ -668,3 +672,5 @@ TEST(Cleaning, ReadersRepairZigzagsAndRejectCrossings) {
   }
 }
 }  // namespace
+
+}  // namespace test_profile_formats

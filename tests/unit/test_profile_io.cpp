@@ -1,5 +1,5 @@
 // Tests of wheelset/profile_io.hpp: the profile CSV reader and writer.
-#include "wheelset/profile_io.hpp"
+#include "wheelset/io/csv.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +11,9 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_profile_io {
 
 namespace {
 
@@ -413,3 +416,5 @@ TEST_F(ProfileIo, BreakThatIsNotANumberIsAnError) {
 }
 
 }  // namespace
+
+}  // namespace test_profile_io

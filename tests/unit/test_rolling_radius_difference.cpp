@@ -10,12 +10,15 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
-#include "wheelset/rolling_radius_difference.hpp"
+#include "wheelset/en15302/delta_r.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_rolling_radius_difference {
 
 namespace {
 
@@ -181,3 +184,5 @@ TEST(DeltaR, NoContactIsAnInputError) {
 }
 
 }  // namespace
+
+}  // namespace test_rolling_radius_difference

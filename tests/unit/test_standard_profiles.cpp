@@ -14,8 +14,11 @@
 #include <utility>
 #include <vector>
 
-#include "wheelset/profile.hpp"
-#include "wheelset/standard_profiles.hpp"
+#include "wheelset/profile/curve.hpp"
+#include "wheelset/profile/standard.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_standard_profiles {
 
 namespace {
 
@@ -769,3 +772,5 @@ TEST(StandardProfileBreaks, SplitSplineFollowsTheExactCurvatureOfS1002) {
 }
 
 }  // namespace
+
+}  // namespace test_standard_profiles

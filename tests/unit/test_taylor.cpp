@@ -7,8 +7,8 @@
 //  - finite differences of the exact rates (solver + rolling_rates, double only);
 //  - the same coefficients from splines sampled from the analytic curves;
 //  - rolling_rates (QR) for the branch-free rate solver used with the series scalar.
-#include "wheelset/taylor.hpp"
-#include "wheelset/taylor_fit.hpp"
+#include "wheelset/motion/taylor.hpp"
+#include "wheelset/motion/taylor_fit.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +18,10 @@
 #include <functional>
 #include <string>
 
-#include "wheelset/profile_io.hpp"
+#include "wheelset/io/csv.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_taylor {
 
 namespace {
 
@@ -43,7 +46,7 @@ ContactGeometry s1002_uic60() {
   const std::string dir = WHEELSET_PROFILE_DIR;
   const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
                     ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), TrackSetup{});
-  return ContactGeometry::from_centred_contact(find_centred_contact(track));
+  return symmetric_geometry(find_centred_contact(track));
 }
 
 // A spline through samples of `curve` every `step` on [lo, hi] (0 is a sample).
@@ -335,3 +338,5 @@ TEST(Taylor, S1002OnUic60At1To40) {
 }
 
 }  // namespace
+
+}  // namespace test_taylor

@@ -1,13 +1,16 @@
 // Tests of wheelset/track.hpp: placement and the centred contact on profile pairs whose contact is
 // known in closed form (a cone on a circular crown; two circular arcs in conformal contact).
-#include "wheelset/track.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <variant>
 
-#include "wheelset/standard_profiles.hpp"
+#include "wheelset/profile/standard.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_track {
 
 namespace {
 
@@ -175,3 +178,5 @@ TEST(Track, InclinedRailKeepsTheBreaksOfItsSpline) {
 }
 
 }  // namespace
+
+}  // namespace test_track

@@ -15,10 +15,14 @@
 #include <string>
 #include <utility>
 
-#include "wheelset/profile_formats.hpp"
-#include "wheelset/profile_io.hpp"
-#include "wheelset/rolling_radius_difference.hpp"
-#include "wheelset/track.hpp"
+#include "wheelset/en15302/delta_r.hpp"
+#include "wheelset/io/any.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/io/write.hpp"
+#include "wheelset/track/centred_contact.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_benchmark_profiles {
 
 namespace {
 
@@ -229,3 +233,5 @@ TEST(BenchmarkProfiles, RoundTripsInEveryFormat) {
   if (files == 0) GTEST_SKIP() << "refdata not present in " << refdir();
 }
 }  // namespace
+
+}  // namespace test_benchmark_profiles

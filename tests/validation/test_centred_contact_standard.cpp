@@ -8,9 +8,12 @@
 #include <cmath>
 #include <cstdio>
 
-#include "wheelset/profile_io.hpp"
-#include "wheelset/standard_profiles.hpp"
-#include "wheelset/track.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/profile/standard.hpp"
+#include "wheelset/track/centred_contact.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_centred_contact_standard {
 
 namespace {
 
@@ -124,3 +127,5 @@ TEST_P(StandardCentredContact, AgreesWithBruteForceOnAnalyticProfiles) {
 INSTANTIATE_TEST_SUITE_P(Inclinations, StandardCentredContact, ::testing::Values(40.0, 20.0));
 
 }  // namespace
+
+}  // namespace test_centred_contact_standard

@@ -12,8 +12,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "wheelset/conicity.hpp"
-#include "wheelset/profile_io.hpp"
+#include "wheelset/en15302/conicity.hpp"
+#include "wheelset/io/csv.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_en15302_conicity {
 
 namespace {
 
@@ -120,8 +123,7 @@ TEST_P(En15302EndToEnd, ConicityFromGeneratedProfiles) {
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no reference data at " << dir;
   const auto bench = read_columns(dir / (std::string("dr_ce_") + c.name + "_bench.dat"));
   const Track left = en15302_track(c.left_wheel), right = en15302_track(c.right_wheel);
-  const DeltaRFunction f =
-      DeltaRFunction::from_table(independent_wheels_delta_r(left, right, 0.0075, 1e-4));
+  const DeltaRFunction f = delta_r_function(independent_wheels_delta_r(left, right, 0.0075, 1e-4));
   double worst = 0;
   for (const auto& row : bench) {
     if (row[0] > 6.0) break;
@@ -143,3 +145,5 @@ INSTANTIATE_TEST_SUITE_P(Cases, En15302EndToEnd,
                          [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
+
+}  // namespace test_en15302_conicity

@@ -42,10 +42,13 @@
 #include <string>
 #include <vector>
 
-#include "wheelset/profile.hpp"
-#include "wheelset/profile_io.hpp"
-#include "wheelset/rolling_radius_difference.hpp"
-#include "wheelset/track.hpp"
+#include "wheelset/en15302/delta_r.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/profile/curve.hpp"
+#include "wheelset/track/centred_contact.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_en15302_delta_r {
 
 namespace {
 
@@ -356,3 +359,5 @@ TEST(En15302DeltaRReference, E5ReferenceIsPiecewiseLinearOnTheSampledProfiles) {
 }
 
 }  // namespace
+
+}  // namespace test_en15302_delta_r

@@ -20,7 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "wheelset/standard_profiles.hpp"
+#include "wheelset/profile/standard.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_generated_profiles {
 
 #ifndef WHEELSET_GENERATOR
 #define WHEELSET_GENERATOR ""  // apps not built: the comparison with a fresh run is skipped
@@ -298,3 +301,5 @@ TEST(StandardTables, WheelAMatchesEn15302Table) {
 }
 
 }  // namespace
+
+}  // namespace test_generated_profiles

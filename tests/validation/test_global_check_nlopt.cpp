@@ -11,8 +11,11 @@
 
 #include <algorithm>
 
-#include "wheelset/contact_functions.hpp"
-#include "wheelset/profile_io.hpp"
+#include "wheelset/contact/functions.hpp"
+#include "wheelset/io/csv.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_global_check_nlopt {
 
 namespace {
 
@@ -103,3 +106,5 @@ TEST(GlobalCheck, NloptFindsNoPenetrationInTablesAndFindsItPastJumps) {
 }
 
 }  // namespace
+
+}  // namespace test_global_check_nlopt

@@ -10,8 +10,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "wheelset/integrator.hpp"
-#include "wheelset/profile_io.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/motion/integrator.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_integrator_standard {
 
 namespace {
 
@@ -22,7 +25,7 @@ ContactGeometry s1002_uic60_1to40() {
   TrackSetup setup;  // gauge 1.435, 1:40, flange back 1.360, r0 0.460
   const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
                     ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), setup);
-  return ContactGeometry::from_centred_contact(find_centred_contact(track));
+  return symmetric_geometry(find_centred_contact(track));
 }
 
 // The independent check of an orbit: at every recorded state (every `stride`-th) the whole-wheel
@@ -278,3 +281,5 @@ TEST(IntegratorStandard, FlangeFacePeriodsConvergeWithTheTolerance) {
 }
 
 }  // namespace
+
+}  // namespace test_integrator_standard

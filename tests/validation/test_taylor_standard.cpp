@@ -10,9 +10,12 @@
 #include <cstdio>
 #include <string>
 
-#include "wheelset/profile_io.hpp"
-#include "wheelset/taylor.hpp"
-#include "wheelset/taylor_fit.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/motion/taylor.hpp"
+#include "wheelset/motion/taylor_fit.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_taylor_standard {
 
 namespace {
 
@@ -33,7 +36,7 @@ TEST_P(TaylorStandard, CoefficientsAlphaKappaValidity) {
   const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
                     ProfileCurve::from_points(read_profile_csv(dir + "/" + p.rail + ".csv")),
                     setup);
-  const ContactGeometry g = ContactGeometry::from_centred_contact(find_centred_contact(track));
+  const ContactGeometry g = symmetric_geometry(find_centred_contact(track));
   const TaylorCoefficients t = taylor_coefficients(g, 3);
   const LinearKinematics lk = closed_form_linear_kinematics(g);
   const ValidityRadius v = validity_radius(g, t);
@@ -61,3 +64,5 @@ INSTANTIATE_TEST_SUITE_P(Pairs, TaylorStandard,
                                            Pair{"UIC54", 20}));
 
 }  // namespace
+
+}  // namespace test_taylor_standard

@@ -7,8 +7,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "wheelset/integrator.hpp"
-#include "wheelset/taylor.hpp"
+#include "wheelset/motion/integrator.hpp"
+#include "wheelset/motion/taylor.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_taylor_vs_backbone {
 
 namespace {
 
@@ -59,3 +62,5 @@ TEST(TaylorVsBackbone, KappaIsTheSlopeOfTheNonlinearBackbone) {
 }
 
 }  // namespace
+
+}  // namespace test_taylor_vs_backbone

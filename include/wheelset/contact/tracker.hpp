@@ -1,4 +1,4 @@
-// wheelset/contact_tracker.hpp — cheap tracking of the competing contacts along a trajectory
+// wheelset/contact/tracker.hpp — cheap tracking of the competing contacts along a trajectory
 // (the jump events of the CVODE integration, integrator.hpp).
 //
 // The true contact of each side is the global minimum of the vertical wheel–rail gap
@@ -61,7 +61,7 @@
 #include <utility>
 #include <vector>
 
-#include "wheelset/contact.hpp"
+#include "wheelset/contact/global_check.hpp"
 
 namespace wheelset {
 

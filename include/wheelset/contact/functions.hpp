@@ -1,4 +1,4 @@
-// wheelset/contact_functions.hpp — contact functions of a rigid rolling wheelset over lateral
+// wheelset/contact/functions.hpp — contact functions of a rigid rolling wheelset over lateral
 // displacement: rolling radii, Δr, contact angles, roll angle, contact positions on wheel and rail,
 // the longitudinal contact lead under yaw, and the contact-point jumps.
 //
@@ -17,9 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "wheelset/contact.hpp"
-#include "wheelset/contact_jump.hpp"
-#include "wheelset/track.hpp"
+#include "wheelset/contact/global_check.hpp"
+#include "wheelset/contact/jump.hpp"
+#include "wheelset/contact/solver.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 namespace wheelset {
 
@@ -60,9 +61,7 @@ class ContactFunctions {
  public:
   ContactFunctions(const Track& track, const CentredContact& centred,
                    ContactFunctionOptions options = {})
-      : track_(&track),
-        solver_(ContactGeometry::from_centred_contact(centred)),
-        options_(options) {}
+      : track_(&track), solver_(symmetric_geometry(centred)), options_(options) {}
   // Local profiles alone (the paper's setting, no track): wheel_s is χ and rail_y is γ, the
   // local coordinates from the centred contact.
   explicit ContactFunctions(const ContactGeometry& geometry, ContactFunctionOptions options = {})

@@ -1,4 +1,4 @@
-// wheelset/integrator.hpp — the full nonlinear kinematic oscillation (eq. 5) integrated with
+// wheelset/motion/integrator.hpp — the full nonlinear kinematic oscillation (eq. 5) integrated with
 // SUNDIALS CVODE, through the contact-point jumps.
 //
 // The rolling-without-slip rates of eq. (5) (kinematics.hpp) are integrated over the spin angle
@@ -49,7 +49,6 @@
 #include <sundials/sundials_context.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include <Eigen/LU>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -61,70 +60,14 @@
 #include <utility>
 #include <vector>
 
-#include "wheelset/contact.hpp"
-#include "wheelset/contact_tracker.hpp"
+#include "wheelset/contact/global_check.hpp"
+#include "wheelset/contact/solver.hpp"
+#include "wheelset/contact/tracker.hpp"
 #include "wheelset/error.hpp"
-#include "wheelset/kinematics.hpp"
+#include "wheelset/motion/detail/lu_solve.hpp"
+#include "wheelset/motion/rates.hpp"
 
 namespace wheelset {
-
-namespace detail {
-// x = A⁻¹ b from the partial-pivoting LU of a fixed-size A (P A = L U, L unit lower): the same
-// arithmetic as Eigen's PartialPivLU::solve, written out so that the compiler unrolls it (Eigen
-// takes its general triangular-solve kernels at this size). The chord iteration of the
-// right-hand side solves two or three times per call; this saved ~4 % of an S1002 orbit.
-template <int N>
-Eigen::Matrix<double, N, 1> lu_solve(const Eigen::PartialPivLU<Eigen::Matrix<double, N, N>>& lu,
-                                     const Eigen::Matrix<double, N, 1>& b) {
-  const Eigen::Matrix<double, N, N>& m = lu.matrixLU();
-  Eigen::Matrix<double, N, 1> x = lu.permutationP() * b;
-  for (int i = 1; i < N; ++i)
-    for (int j = 0; j < i; ++j) x[i] -= m(i, j) * x[j];
-  for (int i = N - 1; i >= 0; --i) {
-    for (int j = i + 1; j < N; ++j) x[i] -= m(i, j) * x[j];
-    x[i] /= m(i, i);
-  }
-  return x;
-}
-}  // namespace detail
-
-// The rates of eq. (5) in closed form. Rolling without slip at both contact points P± means that
-// the angular velocity Ω = ϑ̇ e1 + ψ̇ R1(ϑ) e3 + ω R1(ϑ) R3(ψ) e2 is parallel to D = P+ − P−:
-// ϑ̇ e1 + ψ̇ a_ψ − λ D = −a_φ, three linear equations in (ϑ̇, ψ̇, λ), solved by Cramer's rule; then
-// the centre's velocity is −Ω × (P+ − x_c). The same solution as rolling_rates() (a 6 × 5
-// least-squares solve of the same equations, kinematics.hpp; the tests compare them), about ten
-// times cheaper. Per unit ω; any scalar.
-template <typename T>
-Rates<T> axis_rates(const ContactGeometry& g, const T& psi, const T& theta, const Vector10<T>& X) {
-  using std::cos;
-  using std::sin;
-  const T ct = cos(theta), st = sin(theta), cp = cos(psi), sp = sin(psi);
-  const T ay[3] = {T(0.0), -st, ct};        // yaw axis R1 e3
-  const T as[3] = {-sp, ct * cp, st * cp};  // spin axis R1 R3 e2
-  T rho[2][3];                              // P − x_c per side
-  for (int side = 0; side < 2; ++side) {
-    const double sigma = side == 0 ? 1.0 : -1.0;
-    const T gamma = X[kGamma + side];
-    rho[side][0] = X[kXi + side];
-    rho[side][1] = T(sigma) * (T(g.d) + gamma) - X[kLateral];
-    rho[side][2] = T(-g.r) + g.rail[static_cast<std::size_t>(side)].value(gamma) - X[kVertical];
-  }
-  const T D[3] = {rho[0][0] - rho[1][0], rho[0][1] - rho[1][1], rho[0][2] - rho[1][2]};
-  // Columns e1, a_y, −D; right-hand side −a_s. det = e1 · (a_y × (−D)) = −(a_y1 D2 − a_y2 D1).
-  const T det = -(ay[1] * D[2] - ay[2] * D[1]);
-  const T b[3] = {-as[0], -as[1], -as[2]};
-  // Cramer: ϑ̇ = b · (a_y × (−D)) / det, ψ̇ = e1 · (b × (−D)) / det (λ is not needed).
-  const T c1[3] = {-(ay[1] * D[2] - ay[2] * D[1]), -(ay[2] * D[0] - ay[0] * D[2]),
-                   -(ay[0] * D[1] - ay[1] * D[0])};
-  const T roll = (b[0] * c1[0] + b[1] * c1[1] + b[2] * c1[2]) / det;
-  const T yaw = -(b[1] * D[2] - b[2] * D[1]) / det;
-  const T omega[3] = {roll + as[0], yaw * ay[1] + as[1], yaw * ay[2] + as[2]};
-  // v_c = −Ω × ρ+.
-  const T* r = rho[0];
-  const T vx = -(omega[1] * r[2] - omega[2] * r[1]), vy = -(omega[2] * r[0] - omega[0] * r[2]),
-          vz = -(omega[0] * r[1] - omega[1] * r[0]);
-  return {yaw, roll, vx, vy, vz};
-}
 
 enum class OrbitCoordinate {
   kLateral,  // state (ψ, y, x), ϑ from solve_at_lateral (default; robust for real profiles)
@@ -209,13 +152,14 @@ class KinematicIntegrator {
         options_(options),
         tracker_(solver_.geometry(), options_.global, options_.tracker),
         tolerance_(solver_options.tolerance) {
-    if (SUNContext_Create(nullptr, &ctx_) != 0) throw InputError("CVODE: SUNContext_Create failed");
+    if (SUNContext_Create(nullptr, &ctx_) != 0)
+      throw ComputationError("CVODE: SUNContext_Create failed");
     y_ = N_VNew_Serial(3, ctx_);
     atol_ = N_VNew_Serial(3, ctx_);
     mem_ = CVodeCreate(CV_ADAMS, ctx_);
     if (!y_ || !atol_ || !mem_) {
       release();
-      throw InputError("CVODE: allocation failed");
+      throw ComputationError("CVODE: allocation failed");
     }
     N_VConst(0.0, y_);
     check(CVodeInit(mem_, &KinematicIntegrator::rhs, 0.0, y_), "CVodeInit");
@@ -225,7 +169,7 @@ class KinematicIntegrator {
     nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
     if (!nls_) {
       release();
-      throw InputError("CVODE: SUNNonlinSol_FixedPoint failed");
+      throw ComputationError("CVODE: SUNNonlinSol_FixedPoint failed");
     }
     check(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
     check(CVodeSetMaxNumSteps(mem_, options_.max_steps), "CVodeSetMaxNumSteps");
@@ -376,7 +320,8 @@ class KinematicIntegrator {
   void check(int flag, const char* what) {
     if (flag < 0) {
       release();
-      throw InputError(std::string("CVODE: ") + what + " failed (" + std::to_string(flag) + ")");
+      throw ComputationError(std::string("CVODE: ") + what + " failed (" + std::to_string(flag) +
+                             ")");
     }
   }
   void set_tolerances() {

@@ -1,4 +1,5 @@
-// wheelset/conicity.hpp — equivalent conicity from a rolling-radius difference function Δr(y).
+// wheelset/en15302/conicity.hpp — equivalent conicity from a rolling-radius difference function
+// Δr(y).
 //
 // Owns DeltaRFunction (Δr(y) piecewise linear between tabulated points, with its exact integral
 // S(y) = ∫Δr dy) and three ways to an equivalent conicity tan γe at lateral amplitude ŷ:
@@ -24,8 +25,7 @@
 #include <vector>
 
 #include "wheelset/error.hpp"
-#include "wheelset/profile_io.hpp"
-#include "wheelset/rolling_radius_difference.hpp"
+#include "wheelset/io/csv.hpp"
 
 namespace wheelset {
 
@@ -42,15 +42,6 @@ class DeltaRFunction {
     s_.assign(y_.size(), 0.0);
     for (std::size_t i = 1; i < y_.size(); ++i)
       s_[i] = s_[i - 1] + 0.5 * (dr_[i] + dr_[i - 1]) * (y_[i] - y_[i - 1]);
-  }
-
-  static DeltaRFunction from_table(const DeltaRTable& table) {
-    std::vector<double> y, dr;
-    for (const auto& p : table.points) {
-      y.push_back(p.y);
-      dr.push_back(p.delta_r);
-    }
-    return DeltaRFunction(std::move(y), std::move(dr), "computed delta-r table");
   }
 
   // A two-column file (y, Δr) in mm, as the CSV profile reader takes it (comma, semicolon or

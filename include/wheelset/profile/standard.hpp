@@ -1,4 +1,4 @@
-// wheelset/standard_profiles.hpp — standard wheel and rail profiles from their analytic
+// wheelset/profile/standard.hpp — standard wheel and rail profiles from their analytic
 // definitions.
 //
 // Owns the published piecewise definitions (polynomials, straight lines, circular arcs) of
@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "wheelset/error.hpp"
-#include "wheelset/profile_io.hpp"
+#include "wheelset/profile/points.hpp"
 
 namespace wheelset::standard {
 

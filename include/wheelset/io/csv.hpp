@@ -1,6 +1,7 @@
-// wheelset/profile_io.hpp — reading and writing profile point files.
+// wheelset/io/csv.hpp — the project's own profile CSV format: reading and writing.
 //
-// Owns ProfilePoints (a sampled profile curve, SI units) and the CSV format of the project.
+// Owns CsvOptions, parse_profile_csv, read_profile_csv, write_profile_csv (ProfilePoints is in
+// profile/points.hpp).
 // Files are in millimetres (the CSV `units` option allows metres); everything in memory is metres.
 //
 // Coordinate conventions of profile files (see README, "Conventions"):
@@ -53,32 +54,18 @@
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <istream>
-#include <locale>
 #include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
 
+#include "wheelset/detail/format.hpp"
 #include "wheelset/error.hpp"
+#include "wheelset/profile/points.hpp"
 
 namespace wheelset {
-
-// A sampled profile: lateral coordinate → vertical coordinate, both in metres.
-struct ProfilePoints {
-  std::vector<double> lateral;   // [m]
-  std::vector<double> vertical;  // [m]
-  std::string source;            // file name or a description, used in messages
-  std::vector<int> lines;        // source line of each point in `source` (empty if not from a file)
-  // [m] lateral positions of points where the curve is only C1 (a jump of curvature, as where
-  // an arc meets a line in a standard profile) or C0 (a kink): the spline is split there
-  // (QuinticSpline). Each is one of `lateral`. Empty: the curve is smooth.
-  std::vector<double> breaks;
-
-  std::size_t size() const { return lateral.size(); }
-};
 
 // Options of the CSV reader.
 struct CsvOptions {
@@ -87,21 +74,6 @@ struct CsvOptions {
 };
 
 namespace detail {
-
-// Shortest text that reads back as exactly `v` (how a value of the file is quoted in messages).
-inline std::string format_exact(double v) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
-// A computed value (an extent), 6 significant digits.
-inline std::string format_approx(double v) {
-  std::ostringstream os;
-  os.imbue(std::locale::classic());
-  os << std::setprecision(6) << v;
-  return os.str();
-}
 
 inline bool is_blank(char c) {
   return c == ' ' || c == '\t';

@@ -1,4 +1,4 @@
-// wheelset/contact_jump.hpp — a jump of the contact point (two-point contact), the event type
+// wheelset/contact/jump.hpp — a jump of the contact point (two-point contact), the event type
 // shared by the contact-function tables (contact_functions.hpp, rigid rolling wheelset) and the
 // EN 15302 Δr tables (rolling_radius_difference.hpp, independent wheels).
 #pragma once

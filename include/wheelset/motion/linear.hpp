@@ -1,4 +1,4 @@
-// wheelset/linear_kinematics.hpp — the linear kinematic frequency in closed form (eq. 8).
+// wheelset/motion/linear.hpp — the linear kinematic frequency in closed form (eq. 8).
 //
 // α/ω from the nominal r, d, h and the profile curvatures c2w, c2r at the centred contact:
 //   α = ω √( c2r/(c2r − c2w) · (h r/d) · (1 − h(1+h²)/(c2r d)) )        (corrected eq. 8)

@@ -1,5 +1,5 @@
-// wheelset/taylor_fit.hpp — a least-squares fit (Ceres) of model (6) with fifth-order terms to
-// exact rates at solved poses: an independent check of the automatic-differentiation
+// wheelset/motion/taylor_fit.hpp — a least-squares fit (Ceres) of model (6) with fifth-order terms
+// to exact rates at solved poses: an independent check of the automatic-differentiation
 // coefficients of taylor.hpp. Kept apart from taylor.hpp so that only its users compile
 // ceres/ceres.h. Units SI; rates per unit ω; angles in rad.
 #pragma once
@@ -10,10 +10,10 @@
 #include <cmath>
 #include <vector>
 
-#include "wheelset/contact.hpp"
+#include "wheelset/contact/solver.hpp"
 #include "wheelset/error.hpp"
-#include "wheelset/kinematics.hpp"
-#include "wheelset/taylor.hpp"
+#include "wheelset/motion/rates.hpp"
+#include "wheelset/motion/taylor.hpp"
 
 namespace wheelset {
 

@@ -1,4 +1,4 @@
-// wheelset/rolling_radius_difference.hpp — the rolling-radius difference Δr(y) of a laterally
+// wheelset/en15302/delta_r.hpp — the rolling-radius difference Δr(y) of a laterally
 // displaced wheelset with independent wheels (EN 15302).
 //
 // Owns the EN 15302 Δr function: each wheel, displaced laterally by y (no wheelset roll, no yaw),
@@ -35,10 +35,12 @@
 #include <string>
 #include <vector>
 
-#include "wheelset/contact_jump.hpp"
+#include "wheelset/contact/jump.hpp"
+#include "wheelset/detail/format.hpp"
+#include "wheelset/en15302/conicity.hpp"
 #include "wheelset/error.hpp"
-#include "wheelset/profile.hpp"
-#include "wheelset/track.hpp"
+#include "wheelset/profile/curve.hpp"
+#include "wheelset/track/track.hpp"
 
 namespace wheelset {
 
@@ -150,11 +152,6 @@ inline double polish_shifted_minimum(const ShiftedGap& gap, double q0, double a,
 inline std::string side_name(int side) {
   return side == 0 ? "left" : "right";
 }
-inline std::string mm(double metres) {
-  std::ostringstream s;
-  s << metres * 1e3;
-  return s.str();
-}
 }  // namespace detail
 
 inline SideContact independent_wheel_contact(const Track& track, int side, double y,
@@ -168,14 +165,14 @@ inline SideContact independent_wheel_contact(const Track& track, int side, doubl
   const double lo = std::max(q_tape + wheel.lower() + shift, track.rail().lower());
   const double hi = std::min(q_tape + wheel.upper() + shift, track.rail().upper());
   const std::string where =
-      "the " + detail::side_name(side) + " wheel at y = " + detail::mm(y) + " mm";
+      "the " + detail::side_name(side) + " wheel at y = " + detail::format_mm(y) + " mm";
   if (!(hi - lo > 1e-3))
     throw InputError(wheel.name(), 0,
                      where + " and its rail do not overlap laterally (wheel from " +
-                         detail::mm(q_tape + wheel.lower() + shift) + " to " +
-                         detail::mm(q_tape + wheel.upper() + shift) + " mm, rail head from " +
-                         detail::mm(track.rail().lower()) + " to " +
-                         detail::mm(track.rail().upper()) +
+                         detail::format_mm(q_tape + wheel.lower() + shift) + " to " +
+                         detail::format_mm(q_tape + wheel.upper() + shift) +
+                         " mm, rail head from " + detail::format_mm(track.rail().lower()) + " to " +
+                         detail::format_mm(track.rail().upper()) +
                          " mm from the track centre): reduce the displacement range, or check "
                          "gauge, rail placement and flange-back spacing");
   const detail::ShiftedGap gap{track, shift};
@@ -217,7 +214,7 @@ inline SideContact independent_wheel_contact(const Track& track, int side, doubl
   if (at_end(best.q))
     throw InputError(wheel.name(), 0,
                      "no contact for " + where + ": the smallest wheel-rail gap lies at the end " +
-                         "of the profiles' common range (q = " + detail::mm(best.q) +
+                         "of the profiles' common range (q = " + detail::format_mm(best.q) +
                          " mm from the track centre), so the profiles do not reach the contact "
                          "zone; reduce the displacement range, extend the wheel or rail profile, "
                          "or check the rail placement and flange-back spacing");
@@ -244,12 +241,13 @@ inline SideContact independent_wheel_contact(const Track& track, int side, doubl
 inline DeltaRTable independent_wheels_delta_r(const Track& left, const Track& right, double y_max,
                                               double step, const DeltaROptions& options) {
   if (!(step > 0.0) || !(y_max >= 0.0) || !std::isfinite(y_max))
-    throw InputError("independent_wheels_delta_r: the step (" + detail::mm(step) +
-                     " mm) must be positive and y_max (" + detail::mm(y_max) +
+    throw InputError("independent_wheels_delta_r: the step (" + detail::format_mm(step) +
+                     " mm) must be positive and y_max (" + detail::format_mm(y_max) +
                      " mm) non-negative, in metres");
   if (y_max / step > 1e6)
-    throw InputError("independent_wheels_delta_r: " + detail::mm(y_max) + " mm in steps of " +
-                     detail::mm(step) + " mm is more than a million points: give both in metres");
+    throw InputError("independent_wheels_delta_r: " + detail::format_mm(y_max) +
+                     " mm in steps of " + detail::format_mm(step) +
+                     " mm is more than a million points: give both in metres");
   const std::array<const Track*, 2> tracks{&left, &right};
   const long half = static_cast<long>(std::floor(y_max / step * (1.0 + 1e-12)));
   std::vector<double> ys;
@@ -314,6 +312,17 @@ inline DeltaRTable independent_wheels_delta_r(const Track& left, const Track& ri
   std::sort(table.jumps.begin(), table.jumps.end(),
             [](const ContactJump& a, const ContactJump& b) { return a.lateral < b.lateral; });
   return table;
+}
+
+// The Δr table as a function (piecewise linear, exact ∫Δr) for the conicity methods of
+// en15302/conicity.hpp.
+inline DeltaRFunction delta_r_function(const DeltaRTable& table) {
+  std::vector<double> y, dr;
+  for (const auto& p : table.points) {
+    y.push_back(p.y);
+    dr.push_back(p.delta_r);
+  }
+  return DeltaRFunction(std::move(y), std::move(dr), "computed delta-r table");
 }
 
 }  // namespace wheelset

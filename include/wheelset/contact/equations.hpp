@@ -1,0 +1,56 @@
+// wheelset/contact/equations.hpp — the ten holonomic contact constraints g_i = 0 of eqs. (3)–(4),
+// in any scalar type (double, ceres::Jet, the Taylor series of motion/series.hpp).
+//
+// Per side σ = ±1 (eqs. 1–3): the wheel point in the centred position
+//   p̃ = [a sin δ, σ(d + χ), a cos δ],  a = −r + c_w(χ),
+// mapped by u(p) = R1(ϑ) R3(ψ) p + (0, y, z) (eq. 2), equals the rail point
+//   f_r = [ξ, σ(d + γ), −r + c_r(γ)]                                           (3 equations)
+// and the wheel normal n = R1 R3 [σ sin δ, −c_w'(χ), σ cos δ] (∝ ∂χ p̃ × ∂δ p̃) is orthogonal to
+// the rail tangents e1 and [0, σ, c_r'(γ)]                                     (2 equations).
+// Units: SI. No allocation.
+#pragma once
+
+#include <cmath>
+
+#include "wheelset/contact/geometry.hpp"
+#include "wheelset/scalar.hpp"
+
+namespace wheelset {
+
+// The ten residuals of eqs. (3)–(4) for pose (ψ, ϑ, y, z) and contact coordinates, in any scalar.
+template <typename T>
+Vector10<T> contact_residual(const ContactGeometry& g, const T& psi, const T& theta,
+                             const Vector10<T>& X) {
+  Vector10<T> F;
+  using std::cos;
+  using std::sin;
+  const T cp = cos(psi), sp = sin(psi), ct = cos(theta), st = sin(theta);
+  for (int side = 0; side < 2; ++side) {
+    const double sigma = side == 0 ? 1.0 : -1.0;
+    const T& chi = X[kChi + side];
+    const T& delta = X[kDelta + side];
+    const T& xi = X[kXi + side];
+    const T& gamma = X[kGamma + side];
+    const LocalProfile& w = g.wheel[static_cast<std::size_t>(side)];
+    const LocalProfile& rl = g.rail[static_cast<std::size_t>(side)];
+    const T a = T(-g.r) + w.value(chi);
+    const T cd = cos(delta), sd = sin(delta);
+    // p̃ and R3 p̃, then R1.
+    const T px = a * sd, py = T(sigma) * (T(g.d) + chi), pz = a * cd;
+    const T qx = cp * px - sp * py, qy = sp * px + cp * py, qz = pz;
+    const T wx = qx, wy = ct * qy - st * qz + X[kLateral], wz = st * qy + ct * qz + X[kVertical];
+    const int row = 5 * side;
+    F[row + 0] = wx - xi;
+    F[row + 1] = wy - T(sigma) * (T(g.d) + gamma);
+    F[row + 2] = wz - (T(-g.r) + rl.value(gamma));
+    // Normal in the body frame [σ sin δ, −c_w', σ cos δ], rotated.
+    const T nx0 = T(sigma) * sd, ny0 = -w.derivative(chi, 1), nz0 = T(sigma) * cd;
+    const T mx = cp * nx0 - sp * ny0, my = sp * nx0 + cp * ny0, mz = nz0;
+    const T ny = ct * my - st * mz, nz = st * my + ct * mz;
+    F[row + 3] = mx;                                            // n · e1
+    F[row + 4] = T(sigma) * ny + rl.derivative(gamma, 1) * nz;  // n · [0, σ, c_r']
+  }
+  return F;
+}
+
+}  // namespace wheelset

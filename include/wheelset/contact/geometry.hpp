@@ -1,0 +1,47 @@
+// wheelset/contact/geometry.hpp — the paper's local contact geometry (eq. 1): nominal r, d and
+// the local profile functions c_w(χ), c_r(γ) of each side, and the layout of the unknowns X.
+//
+// Unknowns X = (y, z, χ+, χ−, δ+, δ−, ξ+, ξ−, γ+, γ−) (the paper's order) for given yaw ψ and
+// roll ϑ; x and the spin φ are absorbed into ξ and δ (R2(φ) turns δ into δ + φ). Side index 0 is
+// the "+" side at +e2 (the left rail looking forward), 1 the "−" side. Names: the paper's ϑ
+// ("pitch") is the railway roll angle, ψ the yaw; the API calls them roll and yaw. Units: SI.
+// A geometry from real profiles placed on a track: symmetric_geometry() in
+// track/centred_contact.hpp.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+
+#include "wheelset/profile/curve.hpp"
+
+namespace wheelset {
+
+template <typename T>
+using Vector10 = Eigen::Matrix<T, 10, 1>;
+
+// Index of each unknown in X (paper's order).
+enum ContactIndex : int {
+  kLateral = 0,
+  kVertical = 1,
+  kChi = 2,    // + 0 or 1 for the side
+  kDelta = 4,  // ...
+  kXi = 6,
+  kGamma = 8
+};
+
+// The paper's local geometry: nominal r, d and the local profile functions of each side.
+struct ContactGeometry {
+  double r = 0.46;  // nominal rolling radius [m]
+  double d = 0.75;  // nominal semi-gauge (lateral position of the centred contact) [m]
+  std::array<LocalProfile, 2> wheel;  // c_w(χ) per side (0: "+", 1: "−")
+  std::array<LocalProfile, 2> rail;   // c_r(γ) per side
+
+  // The paper's own setting: local functions given directly (c(0) = 0, c'(0) = h on both).
+  static ContactGeometry local(double r, double d, const ProfileCurve& wheel_c,
+                               const ProfileCurve& rail_c) {
+    const LocalProfile w(wheel_c, 0.0, 1.0), rl(rail_c, 0.0, 1.0);
+    return {r, d, {w, w}, {rl, rl}};
+  }
+};
+
+}  // namespace wheelset

@@ -1,0 +1,177 @@
+// wheelset/contact/global_check.hpp — does the wheel touch or penetrate its rail anywhere else?
+//
+// The true contact of each side is the global minimum of the vertical wheel–rail gap
+// G(χ, δ) = z_wheel − (−r + c_r(σ y_wheel − d)) (SideGap). competing_contacts() scans the wheel
+// (1 mm, refined near contact) for the lowest other local minimum: two-point contact, the contact
+// point jumps (model notes, "Contact"). jump_guess() starts Newton on the competing branch.
+// Units: SI. No allocation.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <tuple>
+#include <utility>
+
+#include "wheelset/contact/geometry.hpp"
+#include "wheelset/contact/solver.hpp"
+
+namespace wheelset {
+
+// Vertical gap between wheel surface points of one side and the rail below them, for a fixed
+// pose (its sines and cosines computed once): G(χ, δ) = z_wheel − (−r + c_r(σ y_wheel − d)).
+// G = 0 at the contact point; G < 0 elsewhere means the wheel penetrates the rail there (the true
+// contact has jumped).
+class SideGap {
+ public:
+  SideGap(const ContactGeometry& g, const ContactState& s, int side)
+      : g_(g),
+        s_(s),
+        side_(side),
+        sigma_(side == 0 ? 1.0 : -1.0),
+        cp_(std::cos(s.yaw)),
+        sp_(std::sin(s.yaw)),
+        ct_(std::cos(s.roll)),
+        st_(std::sin(s.roll)) {}
+
+  double operator()(double chi, double delta) const {
+    const auto k = static_cast<std::size_t>(side_);
+    const double a = -g_.r + g_.wheel[k].value(chi);
+    const bool bottom = delta == 0.0;
+    const double px = bottom ? 0.0 : a * std::sin(delta), pz = bottom ? a : a * std::cos(delta);
+    const double py = sigma_ * (g_.d + chi);
+    const double qy = sp_ * px + cp_ * py;
+    const double wy = ct_ * qy - st_ * pz + s_.lateral(), wz = st_ * qy + ct_ * pz + s_.vertical();
+    const LocalProfile& rail = g_.rail[k];
+    const double gamma = sigma_ * wy - g_.d;
+    if (!(gamma >= rail.lower() && gamma <= rail.upper()))
+      return std::numeric_limits<double>::infinity();  // no rail below this point
+    return wz - (-g_.r + rail.value(gamma));
+  }
+
+  // The smallest gap of the wheel circle χ over δ, and where: δ = 0 by symmetry when ψ = 0, else
+  // the vertex of a parabola through three δ samples about `delta_guess`.
+  std::pair<double, double> circle(double chi, double delta_guess) const {
+    if (s_.yaw == 0.0) return {(*this)(chi, 0.0), 0.0};
+    const double step = 0.02;
+    const double gm = (*this)(chi, delta_guess - step), g0 = (*this)(chi, delta_guess),
+                 gp = (*this)(chi, delta_guess + step);
+    const double curvature = gp - 2 * g0 + gm;
+    if (!(curvature > 0) || !std::isfinite(curvature)) return {g0, delta_guess};
+    const double delta = delta_guess + step * 0.5 * (gm - gp) / curvature;
+    return {(*this)(chi, delta), delta};
+  }
+
+ private:
+  const ContactGeometry& g_;
+  const ContactState& s_;
+  int side_;
+  double sigma_, cp_, sp_, ct_, st_;
+};
+
+inline double wheel_rail_gap(const ContactGeometry& g, const ContactState& s, int side, double chi,
+                             double delta) {
+  return SideGap(g, s, side)(chi, delta);
+}
+
+// A competing contact candidate on one side: the lowest other local minimum of the gap.
+struct CompetingContact {
+  bool found = false;
+  double chi = 0.0, delta = 0.0;                         // where on the wheel (local coordinates)
+  double gap = std::numeric_limits<double>::infinity();  // [m]; < 0: penetration
+};
+
+struct GlobalCheckOptions {
+  double scan_step = 1e-3;    // [m] wheel scan; valleys narrower than this may be missed
+  double exclusion = 1.5e-3;  // [m] minima this close to the contact are the contact itself
+  // Candidates whose scan gap is below this are refined (golden section); the others keep the
+  // scan value, an upper bound. A refined minimum lies at most ~g''·step²/8 (≈ 10 µm for the
+  // sharpest flange arcs at a 1 mm step) below the scan, so nothing near contact is missed.
+  double refine_below = 2e-4;  // [m]
+
+  // The same check at a fine step with every minimum polished: for locating the target of a
+  // jump, where it can be a shallow dent beside the contact's own valley.
+  GlobalCheckOptions fine() const {
+    GlobalCheckOptions f = *this;
+    f.refine_below = std::numeric_limits<double>::infinity();
+    f.scan_step = 5e-5;
+    f.exclusion = 5e-4;
+    return f;
+  }
+};
+
+// The interval of wheel coordinates χ of `side` that lies above its rail in the pose of `s`:
+// χ ≈ γ − σ y (small roll), widened by a margin that covers the roll and the yaw. Empty
+// (lo ≥ hi) if the wheel is off the rail.
+inline std::array<double, 2> wheel_above_rail(const ContactGeometry& g, const ContactState& s,
+                                              int side) {
+  const auto k = static_cast<std::size_t>(side);
+  const double sigma = side == 0 ? 1.0 : -1.0, margin = 2e-3;
+  return {std::max(g.wheel[k].lower(), g.rail[k].lower() - sigma * s.lateral() - margin),
+          std::min(g.wheel[k].upper(), g.rail[k].upper() - sigma * s.lateral() + margin)};
+}
+
+// Scans the wheel profile of each side, where it lies above its rail, for competing contacts
+// (two-point contact and jumps).
+inline std::array<CompetingContact, 2> competing_contacts(const ContactGeometry& g,
+                                                          const ContactState& s,
+                                                          const GlobalCheckOptions& o = {}) {
+  std::array<CompetingContact, 2> out{};
+  for (int side = 0; side < 2; ++side) {
+    const auto k = static_cast<std::size_t>(side);
+    const SideGap gap(g, s, side);
+    const auto [lo, hi] = wheel_above_rail(g, s, side);
+    if (!(hi > lo)) continue;
+    const int n = std::max(8, static_cast<int>((hi - lo) / o.scan_step));
+    const double h = (hi - lo) / n, dguess = s.delta(side);
+    double g_prev2 = std::numeric_limits<double>::infinity(), g_prev = g_prev2;
+    for (int i = 0; i <= n + 1; ++i) {
+      const double gi =
+          i <= n ? gap.circle(lo + h * i, dguess).first : std::numeric_limits<double>::infinity();
+      const double chi_prev = lo + h * (i - 1);
+      // A local minimum of the scan at i − 1, away from the contact.
+      if (i >= 1 && g_prev <= g_prev2 && g_prev < gi &&
+          std::abs(chi_prev - s.chi(side)) > o.exclusion && g_prev < out[k].gap) {
+        double chi_min = chi_prev, g_min = g_prev, delta = dguess;
+        if (g_prev < o.refine_below) {  // golden section on [χ − h, χ + h]
+          double a = std::max(lo, chi_prev - h), b = std::min(hi, chi_prev + h);
+          const double ratio = 0.6180339887498949;
+          for (int it = 0; it < 24; ++it) {  // 2h · 0.618^24 ≈ 5e-9 m
+            const double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
+            if (gap.circle(x1, dguess).first < gap.circle(x2, dguess).first)
+              b = x2;
+            else
+              a = x1;
+          }
+          chi_min = 0.5 * (a + b);
+          std::tie(g_min, delta) = gap.circle(chi_min, dguess);
+        }
+        if (g_min < out[k].gap) out[k] = {true, chi_min, delta, g_min};
+      }
+      g_prev2 = g_prev;
+      g_prev = gi;
+    }
+  }
+  return out;
+}
+
+// A start for Newton on the competing branch of `side`: the contact coordinates moved to the
+// candidate point, the rail coordinates below it.
+inline ContactState jump_guess(const ContactGeometry& g, const ContactState& s, int side,
+                               const CompetingContact& c) {
+  ContactState t = s;
+  const double sigma = side == 0 ? 1.0 : -1.0;
+  const double cp = std::cos(s.yaw), sp = std::sin(s.yaw), ct = std::cos(s.roll),
+               st = std::sin(s.roll);
+  const double a = -g.r + g.wheel[static_cast<std::size_t>(side)].value(c.chi);
+  const double px = a * std::sin(c.delta), py = sigma * (g.d + c.chi), pz = a * std::cos(c.delta);
+  const double qx = cp * px - sp * py, qy = sp * px + cp * py;
+  t.X[kChi + side] = c.chi;
+  t.X[kDelta + side] = c.delta;
+  t.X[kXi + side] = qx;
+  t.X[kGamma + side] = sigma * (ct * qy - st * pz + s.lateral()) - g.d;
+  return t;
+}
+
+}  // namespace wheelset
