@@ -12,12 +12,14 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "wheelset/io/csv.hpp"
+#include "wheelset/motion/detail/integrator_access.hpp"
 #include "wheelset/motion/integrator.hpp"
 #include "wheelset/track/centred_contact.hpp"
 
 namespace {
 
 using namespace wheelset;
+using Access = wheelset::detail::KinematicIntegratorAccess;
 
 const std::string kDir = WHEELSET_PROFILE_DIR;
 
@@ -86,8 +88,8 @@ void BM_S1002_RightHandSide(benchmark::State& state) {
   static const ContactGeometry g = s1002();
   KinematicIntegrator it(g);
   const ContactState s = it.start_state(1e-3, AmplitudeKind::kLateral);
-  it.begin(s);
-  N_Vector y = N_VNew_Serial(3, it.context()), dy = N_VNew_Serial(3, it.context());
+  Access::begin(it, s);
+  N_Vector y = N_VNew_Serial(3, Access::context(it)), dy = N_VNew_Serial(3, Access::context(it));
   double* u = N_VGetArrayPointer(y);
   u[0] = 1e-4;
   u[2] = 0.0;
@@ -95,7 +97,7 @@ void BM_S1002_RightHandSide(benchmark::State& state) {
   for (auto _ : state) {
     u[1] = s.lateral() - step;  // a small move, as between CVODE's stages
     step = -step;
-    benchmark::DoNotOptimize(it.evaluate_rhs(0.0, y, dy));
+    benchmark::DoNotOptimize(Access::evaluate_rhs(it, 0.0, y, dy));
   }
   N_VDestroy(y);
   N_VDestroy(dy);
@@ -104,13 +106,7 @@ void BM_S1002_RatesClosedForm(benchmark::State& state) {
   static const ContactGeometry g = s1002();
   const ContactSolver solver(g);
   const ContactState s = solver.solve_at_lateral(-1e-4, 1e-4);
-  for (auto _ : state) benchmark::DoNotOptimize(axis_rates(g, s.yaw, s.roll, s.X));
-}
-void BM_S1002_RatesLeastSquares(benchmark::State& state) {
-  static const ContactGeometry g = s1002();
-  const ContactSolver solver(g);
-  const ContactState s = solver.solve_at_lateral(-1e-4, 1e-4);
-  for (auto _ : state) benchmark::DoNotOptimize(rolling_rates(g, s));
+  for (auto _ : state) benchmark::DoNotOptimize(rolling_rates(g, s.yaw, s.roll, s.X));
 }
 
 // CVODE alone: the same configuration as KinematicIntegrator (Adams, fixed-point corrector,
@@ -236,7 +232,6 @@ BENCHMARK(BM_CvodeAlone_Oscillator_S1002Period_400Restarts)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_S1002_RightHandSide)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_S1002_RatesClosedForm)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_S1002_RatesLeastSquares)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 

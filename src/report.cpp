@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #ifndef WHEELSET_VERSION
@@ -22,7 +23,7 @@ double tidy(double v, double resolution = 5e-4) {
 
 // Radius of curvature [mm] of a local profile with slope h and second derivative c2 (∞ if flat).
 double curvature_radius_mm(double h, double c2) {
-  return c2 == 0 ? INFINITY : std::pow(1 + h * h, 1.5) / c2 * 1e3;
+  return c2 == 0 ? std::numeric_limits<double>::infinity() : std::pow(1 + h * h, 1.5) / c2 * 1e3;
 }
 
 nlohmann::json number_or_null(double v) {

@@ -1,5 +1,7 @@
-// wheelset/scalar.hpp — scalar-type helpers so that geometry code is generic over double and
-// ceres::Jet (nested to any depth), as Sophus and Pinocchio do.
+// wheelset/scalar.hpp — scalar-type helpers so that geometry code is generic over the scalar
+// types the library is instantiated with (tests/unit/test_scalar_types.cpp): double,
+// ceres::Jet<double, N> and motion/series.hpp's BivariateSeries<N>. Nested Jets
+// (Jet<Jet<double, M>, N>) do not work: the library constructs scalars as T(double).
 //
 // value_of(x) returns the double value part; it is what piecewise code (spline segment choice,
 // branch decisions) must look at, while the arithmetic itself stays in the scalar type. Only the

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/least_squares_rates.hpp"
 #include "wheelset/contact/tracker.hpp"
 #include "wheelset/motion/linear.hpp"
 
@@ -197,9 +198,9 @@ TEST(Integrator, SeveralPeriodsAndBackbone) {
 }
 
 TEST(Integrator, ClosedFormRatesEqualTheLeastSquaresSolution) {
-  // axis_rates() (Ω parallel to the line through the contact points, Cramer's rule) against
-  // rolling_rates() (kinematics.hpp: the six velocity equations of eq. 5 by least squares), at
-  // solved contacts of three pairs, including large yaw and roll.
+  // rolling_rates() (Ω parallel to the line through the contact points, Cramer's rule) against
+  // the six velocity equations of eq. 5 solved by least squares (tests/support), at solved
+  // contacts of three pairs, including large yaw and roll.
   for (const auto& g : {cone_on_crown(), arc_on_arc(), cone_on_knife_edge()}) {
     const ContactSolver solver(g);
     ContactState s = solver.solve_at_lateral(0.0, 0.0);
@@ -207,7 +208,8 @@ TEST(Integrator, ClosedFormRatesEqualTheLeastSquaresSolution) {
       for (const double yaw : {-2e-2, -1e-3, 0.0, 3e-3, 2e-2}) {
         s = solver.solve_at_lateral(y, yaw, s);
         ASSERT_TRUE(s.ok()) << y << " " << yaw;
-        const Rates<double> a = axis_rates(g, s.yaw, s.roll, s.X), b = rolling_rates(g, s);
+        const Rates<double> a = rolling_rates(g, s.yaw, s.roll, s.X),
+                            b = test_support::least_squares_rates(g, s);
         EXPECT_NEAR(a.yaw, b.yaw, 1e-13);
         EXPECT_NEAR(a.roll, b.roll, 1e-13);
         EXPECT_NEAR(a.forward, b.forward, 1e-13);

@@ -7,6 +7,7 @@
 #include <nvector/nvector_serial.h>
 
 #include "wheelset/io/csv.hpp"
+#include "wheelset/motion/detail/integrator_access.hpp"
 #include "wheelset/motion/integrator.hpp"
 #include "wheelset/track/centred_contact.hpp"
 
@@ -15,6 +16,7 @@
 namespace {
 
 using namespace wheelset;
+using Access = wheelset::detail::KinematicIntegratorAccess;
 
 ContactGeometry s1002_uic60() {
   const std::string dir = WHEELSET_PROFILE_DIR;
@@ -34,8 +36,8 @@ ContactGeometry analytic() {
 long allocations_along(KinematicIntegrator& it, double a) {
   const ContactState start = it.start_state(a, AmplitudeKind::kLateral);
   EXPECT_TRUE(start.ok());
-  it.begin(start);
-  N_Vector y = N_VNew_Serial(3, it.context()), dy = N_VNew_Serial(3, it.context());
+  Access::begin(it, start);
+  N_Vector y = N_VNew_Serial(3, Access::context(it)), dy = N_VNew_Serial(3, Access::context(it));
   double* u = N_VGetArrayPointer(y);
   double g[6] = {};
   int failures = 0;
@@ -44,8 +46,8 @@ long allocations_along(KinematicIntegrator& it, double a) {
     u[0] = 1e-6 * i;                    // yaw
     u[1] = start.lateral() - 1e-7 * i;  // lateral
     u[2] = 0.0;
-    failures += it.evaluate_rhs(0.0, y, dy) != 0;
-    failures += it.evaluate_roots(0.0, y, g) != 0;
+    failures += Access::evaluate_rhs(it, 0.0, y, dy) != 0;
+    failures += Access::evaluate_roots(it, 0.0, y, g) != 0;
   }
   const long counted = allocations.load() - before;
   N_VDestroy(y);

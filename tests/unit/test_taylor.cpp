@@ -6,7 +6,8 @@
 //  - a Ceres least-squares fit of model (6) to exact rates at solved poses (no AD of the rates);
 //  - finite differences of the exact rates (solver + rolling_rates, double only);
 //  - the same coefficients from splines sampled from the analytic curves;
-//  - rolling_rates (QR) for the branch-free rate solver used with the series scalar.
+//  - a least-squares solve of the six rate equations (tests/support) for the branch-free
+//    rate formula used with the series scalar.
 #include "wheelset/motion/taylor.hpp"
 #include "wheelset/motion/taylor_fit.hpp"
 
@@ -18,6 +19,7 @@
 #include <functional>
 #include <string>
 
+#include "../support/least_squares_rates.hpp"
 #include "wheelset/io/csv.hpp"
 
 // One namespace per file: the folder is compiled as one unity translation unit.
@@ -96,8 +98,8 @@ TEST(Taylor, SeriesRateSolverMatchesRollingRates) {
     const ContactSolver solver(g);
     const ContactState s = solver.solve(0.002, 4e-5);
     ASSERT_TRUE(s.ok());
-    const Rates<double> a = rolling_rates(g, s),
-                        b = rolling_rates_series<double>(g, s.yaw, s.roll, s.X);
+    const Rates<double> a = test_support::least_squares_rates(g, s),
+                        b = rolling_rates<double>(g, s.yaw, s.roll, s.X);
     EXPECT_NEAR(a.yaw, b.yaw, 1e-15);
     EXPECT_NEAR(a.roll, b.roll, 1e-15);
     EXPECT_NEAR(a.forward, b.forward, 1e-15);

@@ -12,6 +12,7 @@
 
 #include <cmath>
 
+#include "wheelset/contact/detail/pose_frame.hpp"
 #include "wheelset/contact/geometry.hpp"
 #include "wheelset/scalar.hpp"
 
@@ -24,7 +25,7 @@ Vector10<T> contact_residual(const ContactGeometry& g, const T& psi, const T& th
   Vector10<T> F;
   using std::cos;
   using std::sin;
-  const T cp = cos(psi), sp = sin(psi), ct = cos(theta), st = sin(theta);
+  const detail::PoseFrame<T> pose(psi, theta, X[kLateral], X[kVertical]);
   for (int side = 0; side < 2; ++side) {
     const double sigma = side == 0 ? 1.0 : -1.0;
     const T& chi = X[kChi + side];
@@ -35,20 +36,16 @@ Vector10<T> contact_residual(const ContactGeometry& g, const T& psi, const T& th
     const LocalProfile& rl = g.rail[static_cast<std::size_t>(side)];
     const T a = T(-g.r) + w.value(chi);
     const T cd = cos(delta), sd = sin(delta);
-    // p̃ and R3 p̃, then R1.
-    const T px = a * sd, py = T(sigma) * (T(g.d) + chi), pz = a * cd;
-    const T qx = cp * px - sp * py, qy = sp * px + cp * py, qz = pz;
-    const T wx = qx, wy = ct * qy - st * qz + X[kLateral], wz = st * qy + ct * qz + X[kVertical];
+    // The wheel point p̃ in the track frame (eq. 2).
+    const auto wp = pose.map(a * sd, T(sigma) * (T(g.d) + chi), a * cd);
     const int row = 5 * side;
-    F[row + 0] = wx - xi;
-    F[row + 1] = wy - T(sigma) * (T(g.d) + gamma);
-    F[row + 2] = wz - (T(-g.r) + rl.value(gamma));
+    F[row + 0] = wp[0] - xi;
+    F[row + 1] = wp[1] - T(sigma) * (T(g.d) + gamma);
+    F[row + 2] = wp[2] - (T(-g.r) + rl.value(gamma));
     // Normal in the body frame [σ sin δ, −c_w', σ cos δ], rotated.
-    const T nx0 = T(sigma) * sd, ny0 = -w.derivative(chi, 1), nz0 = T(sigma) * cd;
-    const T mx = cp * nx0 - sp * ny0, my = sp * nx0 + cp * ny0, mz = nz0;
-    const T ny = ct * my - st * mz, nz = st * my + ct * mz;
-    F[row + 3] = mx;                                            // n · e1
-    F[row + 4] = T(sigma) * ny + rl.derivative(gamma, 1) * nz;  // n · [0, σ, c_r']
+    const auto n = pose.rotate(T(sigma) * sd, -w.derivative(chi, 1), T(sigma) * cd);
+    F[row + 3] = n[0];                                              // n · e1
+    F[row + 4] = T(sigma) * n[1] + rl.derivative(gamma, 1) * n[2];  // n · [0, σ, c_r']
   }
   return F;
 }

@@ -13,7 +13,9 @@
 // side, +e2), side 1 the right wheel.
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -50,7 +52,7 @@ struct ContactFunctionTable {
 };
 
 struct ContactFunctionOptions {
-  double flange_angle = 60.0 * M_PI / 180.0;  // contact angle that counts as flange contact
+  double flange_angle = kFlangeContactAngle;  // contact angle that counts as flange contact
   double jump_resolution = 1e-6;              // [m] bisection stops below this
   double penetration_tolerance = 1e-10;       // [m] competing gap below −this is a jump
   double min_jump = 5e-4;  // [m] a smaller move of the contact point is a steep slide, not a jump
@@ -80,14 +82,15 @@ class ContactFunctions {
     std::vector<ContactFunctionPoint> left;
     for (const int direction : {-1, +1}) {
       ContactState state = start;
+      std::array<CompetingContact, 2> check{};  // the global check of the accepted state
       for (int k = (direction < 0 ? 1 : 0); k <= n; ++k) {
         const double lateral = direction * k * step;
         std::string why;
-        if (!advance_adaptive(state, lateral, yaw, out.jumps, why, 0)) {
+        if (!advance_adaptive(state, check, lateral, yaw, out.jumps, why, 0)) {
           out.stopped += (out.stopped.empty() ? "" : "; ") + why;
           break;
         }
-        (direction < 0 ? left : out.points).push_back(point(state, lateral, last_check_));
+        (direction < 0 ? left : out.points).push_back(point(state, lateral, check));
       }
     }
     out.points.insert(out.points.begin(), left.rbegin(), left.rend());
@@ -138,17 +141,18 @@ class ContactFunctions {
   // advance() with step subdivision: where the contact moves fast across the profile (flange
   // root) a full step may be too long for Newton; halve it (from the last good state) up to
   // 10 times.
-  bool advance_adaptive(ContactState& state, double lateral, double yaw,
-                        std::vector<ContactJump>& jumps, std::string& why, int depth) const {
+  bool advance_adaptive(ContactState& state, std::array<CompetingContact, 2>& check, double lateral,
+                        double yaw, std::vector<ContactJump>& jumps, std::string& why,
+                        int depth) const {
     ContactState saved = state;
     const std::size_t jumps_before = jumps.size();
-    if (advance(state, lateral, yaw, jumps, why)) return true;
+    if (advance(state, check, lateral, yaw, jumps, why)) return true;
     if (depth >= 10) return false;
     state = saved;
     jumps.resize(jumps_before);
     const double middle = 0.5 * (-saved.lateral() + lateral);
-    return advance_adaptive(state, middle, yaw, jumps, why, depth + 1) &&
-           advance_adaptive(state, lateral, yaw, jumps, why, depth + 1);
+    return advance_adaptive(state, check, middle, yaw, jumps, why, depth + 1) &&
+           advance_adaptive(state, check, lateral, yaw, jumps, why, depth + 1);
   }
 
   // Solves at `lateral` from `state`; handles jumps on the way. Two kinds of jump end a branch:
@@ -157,8 +161,9 @@ class ContactFunctions {
   // follows vanishes (Newton finds no solution past it); the contact then continues at the
   // competing point. Both are located by bisection to jump_resolution. False (with a reason) if
   // the contact cannot be continued.
-  bool advance(ContactState& state, double lateral, double yaw, std::vector<ContactJump>& jumps,
-               std::string& why) const {
+  // `check` receives the global check of the accepted state.
+  bool advance(ContactState& state, std::array<CompetingContact, 2>& check, double lateral,
+               double yaw, std::vector<ContactJump>& jumps, std::string& why) const {
     const auto& g = solver_.geometry();
     for (int round = 0; round < 4; ++round) {
       const ContactState trial = solver_.solve_at_lateral(-lateral, yaw, state);
@@ -173,9 +178,9 @@ class ContactFunctions {
             side = sd;
         }
         if (side < 0) {
-          if (!hopped_a_fold(state, trial, lateral, yaw, jumps)) {
+          if (!hopped_a_fold(state, check, trial, lateral, yaw, jumps)) {
             state = trial;
-            last_check_ = cc;
+            check = cc;
           }
           return true;
         }
@@ -256,7 +261,8 @@ class ContactFunctions {
   // the move is bisected to jump_resolution: if it stays above min_jump over that interval it
   // is a jump (reported; `state` is left at the new branch at `lateral`), else it was a steep
   // slide (false: the caller takes `trial`).
-  bool hopped_a_fold(ContactState& state, const ContactState& trial, double lateral, double yaw,
+  bool hopped_a_fold(ContactState& state, std::array<CompetingContact, 2>& check,
+                     const ContactState& trial, double lateral, double yaw,
                      std::vector<ContactJump>& jumps) const {
     int side = -1;
     for (int sd = 0; sd < 2; ++sd)
@@ -281,14 +287,13 @@ class ContactFunctions {
     if (std::abs(at_hi.chi(side) - at_lo.chi(side)) < options_.min_jump) return false;
     jumps.push_back(make_jump(0.5 * (lo + hi), side, at_lo, at_hi));
     state = trial;
-    last_check_ = competing_contacts(solver_.geometry(), trial, options_.global);
+    check = competing_contacts(solver_.geometry(), trial, options_.global);
     return true;
   }
 
   const Track* track_;  // null for local profiles
   ContactSolver solver_;
   ContactFunctionOptions options_;
-  mutable std::array<CompetingContact, 2> last_check_{};  // of the last accepted state
 };
 
 }  // namespace wheelset

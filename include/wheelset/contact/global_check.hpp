@@ -14,6 +14,7 @@
 #include <tuple>
 #include <utility>
 
+#include "wheelset/contact/detail/pose_frame.hpp"
 #include "wheelset/contact/geometry.hpp"
 #include "wheelset/contact/solver.hpp"
 
@@ -30,19 +31,15 @@ class SideGap {
         s_(s),
         side_(side),
         sigma_(side == 0 ? 1.0 : -1.0),
-        cp_(std::cos(s.yaw)),
-        sp_(std::sin(s.yaw)),
-        ct_(std::cos(s.roll)),
-        st_(std::sin(s.roll)) {}
+        pose_(s.yaw, s.roll, s.lateral(), s.vertical()) {}
 
   double operator()(double chi, double delta) const {
     const auto k = static_cast<std::size_t>(side_);
     const double a = -g_.r + g_.wheel[k].value(chi);
     const bool bottom = delta == 0.0;
     const double px = bottom ? 0.0 : a * std::sin(delta), pz = bottom ? a : a * std::cos(delta);
-    const double py = sigma_ * (g_.d + chi);
-    const double qy = sp_ * px + cp_ * py;
-    const double wy = ct_ * qy - st_ * pz + s_.lateral(), wz = st_ * qy + ct_ * pz + s_.vertical();
+    const auto w = pose_.map(px, sigma_ * (g_.d + chi), pz);
+    const double wy = w[1], wz = w[2];
     const LocalProfile& rail = g_.rail[k];
     const double gamma = sigma_ * wy - g_.d;
     if (!(gamma >= rail.lower() && gamma <= rail.upper()))
@@ -67,7 +64,8 @@ class SideGap {
   const ContactGeometry& g_;
   const ContactState& s_;
   int side_;
-  double sigma_, cp_, sp_, ct_, st_;
+  double sigma_;
+  detail::PoseFrame<double> pose_;
 };
 
 inline double wheel_rail_gap(const ContactGeometry& g, const ContactState& s, int side, double chi,
@@ -162,15 +160,13 @@ inline ContactState jump_guess(const ContactGeometry& g, const ContactState& s, 
                                const CompetingContact& c) {
   ContactState t = s;
   const double sigma = side == 0 ? 1.0 : -1.0;
-  const double cp = std::cos(s.yaw), sp = std::sin(s.yaw), ct = std::cos(s.roll),
-               st = std::sin(s.roll);
+  const detail::PoseFrame<double> pose(s.yaw, s.roll, s.lateral(), s.vertical());
   const double a = -g.r + g.wheel[static_cast<std::size_t>(side)].value(c.chi);
-  const double px = a * std::sin(c.delta), py = sigma * (g.d + c.chi), pz = a * std::cos(c.delta);
-  const double qx = cp * px - sp * py, qy = sp * px + cp * py;
+  const auto w = pose.map(a * std::sin(c.delta), sigma * (g.d + c.chi), a * std::cos(c.delta));
   t.X[kChi + side] = c.chi;
   t.X[kDelta + side] = c.delta;
-  t.X[kXi + side] = qx;
-  t.X[kGamma + side] = sigma * (ct * qy - st * pz + s.lateral()) - g.d;
+  t.X[kXi + side] = w[0];
+  t.X[kGamma + side] = sigma * w[1] - g.d;
   return t;
 }
 

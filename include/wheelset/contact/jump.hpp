@@ -3,7 +3,12 @@
 // EN 15302 Δr tables (rolling_radius_difference.hpp, independent wheels).
 #pragma once
 
+#include <numbers>
+
 namespace wheelset {
+
+// Contact angles above this count as flange contact, in both tables (60°).
+inline constexpr double kFlangeContactAngle = std::numbers::pi / 3.0;
 
 // At lateral displacement `lateral` (toward the right rail, EN 15302) the contact point of one
 // wheel moves discontinuously from one place of the profile to another: either another point

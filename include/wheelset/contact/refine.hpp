@@ -13,8 +13,8 @@ namespace wheelset {
 
 // Newton steps in the scalar type T from a converged double solution, with the Jacobian frozen
 // at that solution: each step adds one correct order of derivatives of X with respect to the
-// inputs carried by T (yaw and roll as Jets, nested for higher orders). Used for the Taylor
-// coefficients of eq. (6) by implicit differentiation of eq. (4).
+// inputs carried by T (yaw and roll as Jets, or the series of motion/series.hpp for higher orders).
+// Used for the Taylor coefficients of eq. (6) by implicit differentiation of eq. (4).
 template <typename T>
 Vector10<T> refine_contact(const ContactSolver& solver, const T& yaw, const T& roll,
                            const ContactState& converged, int steps) {

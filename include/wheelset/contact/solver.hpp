@@ -17,6 +17,7 @@
 #include <limits>
 #include <utility>
 
+#include "wheelset/contact/detail/pose_frame.hpp"
 #include "wheelset/contact/equations.hpp"
 #include "wheelset/contact/geometry.hpp"
 
@@ -99,8 +100,8 @@ class ContactSolver {
                 Eigen::Matrix<double, 10, 10>& J,
                 std::array<double, 2>* curvature = nullptr) const {
     J.setZero();
-    const double cp = std::cos(s.yaw), sp = std::sin(s.yaw), ct = std::cos(s.roll),
-                 st = std::sin(s.roll);
+    const detail::PoseFrame<double> pose(s.yaw, s.roll, s.lateral(), s.vertical());
+    const double cp = pose.cp, sp = pose.sp, ct = pose.ct, st = pose.st;
     for (int side = 0; side < 2; ++side) {
       const auto k = static_cast<std::size_t>(side);
       const double sg = side == 0 ? 1.0 : -1.0;
@@ -110,14 +111,17 @@ class ContactSolver {
       const double cd = std::cos(s.delta(side)), sd = std::sin(s.delta(side));
       const double a = -g_.r + c[0];
       const double px = a * sd, py = sg * (g_.d + s.chi(side)), pz = a * cd;
-      const double qx = cp * px - sp * py, qy = sp * px + cp * py, qz = pz;
-      const double mx = cp * sg * sd + sp * c[1], my = sp * sg * sd - cp * c[1], mz = sg * cd;
-      const double ny = ct * my - st * mz, nz = st * my + ct * mz;
+      const auto w = pose.map(px, py, pz);  // the wheel point (eq. 2)
+      const double qy = sp * px + cp * py, qz = pz;
+      // The normal [σ sin δ, −c_w', σ cos δ] rotated, and its yawed part (m) for the Jacobian.
+      const auto n = pose.rotate(sg * sd, -c[1], sg * cd);
+      const double my = sp * sg * sd - cp * c[1], mz = sg * cd;
+      const double ny = n[1], nz = n[2];
       const int r = 5 * side;
-      F[r + 0] = qx - s.xi(side);
-      F[r + 1] = ct * qy - st * qz + s.lateral() - sg * (g_.d + s.gamma(side));
-      F[r + 2] = st * qy + ct * qz + s.vertical() - (-g_.r + e[0]);
-      F[r + 3] = mx;
+      F[r + 0] = w[0] - s.xi(side);
+      F[r + 1] = w[1] - sg * (g_.d + s.gamma(side));
+      F[r + 2] = w[2] - (-g_.r + e[0]);
+      F[r + 3] = n[0];
       F[r + 4] = sg * ny + e[1] * nz;
       // ∂/∂χ
       const double px_c = c[1] * sd, pz_c = c[1] * cd;

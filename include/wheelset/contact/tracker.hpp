@@ -12,9 +12,9 @@
 //     error ~1e-14 m). A grid point then costs a few multiplications (no spline search, no
 //     trigonometry): G and its δ-derivatives at the contact's δ, and the vertex of the parabola
 //     in δ, i.e. the lowest point of that wheel circle. (Under yaw the lowest point of a flange
-//     circle lies ~0.03 rad from the contact's δ; evaluating at the contact's δ alone, as the
-//     integrator's earlier rescan did, overestimates a flange gap by (r/2)Δδ² ≈ 0.2 mm at 10 mrad
-//     of yaw, and missed the jump onto the S1002 flange face.)
+//     circle lies ~0.03 rad from the contact's δ; evaluating at the contact's δ alone would
+//     overestimate a flange gap by (r/2)Δδ² ≈ 0.2 mm at 10 mrad of yaw and miss the jump onto
+//     the S1002 flange face.)
 //  2. A rigorous bound on how far the circle-minimum gap at a grid point can fall when the pose
 //     changes. With w = R1(ϑ) R3(ψ) p̃(χ, δ) + (0, y, z) and the mean-value theorem on c_r,
 //       |ΔG| ≤ |Δw_z| + S |Δw_y|,   |Δw_{y,z}| ≤ |Δ(y, z)| + E,
@@ -61,6 +61,7 @@
 #include <utility>
 #include <vector>
 
+#include "wheelset/contact/detail/pose_frame.hpp"
 #include "wheelset/contact/global_check.hpp"
 
 namespace wheelset {
@@ -75,7 +76,7 @@ struct TrackedMinimum {
 struct ContactTrackerOptions {
   // [m] minima below this plus twice the bound of the next step (the last step's, times CVODE's
   // growth of the step) are followed. The doubled bound is what makes it safe; this is a margin
-  // on top (2e-4 re-evaluated three times the grid points on S1002/UIC60, 10 % slower).
+  // on top (a larger one only costs re-evaluations: docs/theory.md).
   double track = 2e-5;
   double window = 1e-3;      // [m] W: lateral travel of the rail point covered by the slope bound
   double table_step = 2e-5;  // [m] Hermite table of the rail
@@ -191,12 +192,11 @@ class ContactTracker {
     const LocalProfile& w = g_.wheel[k];
     const LocalProfile& rl = g_.rail[k];
     const double sg = side == 0 ? 1.0 : -1.0;
-    const double cp = std::cos(s.yaw), sp = std::sin(s.yaw), ct = std::cos(s.roll),
-                 st = std::sin(s.roll);
+    const detail::PoseFrame<double> pose(s.yaw, s.roll, s.lateral(), s.vertical());
     // (v_y, v_z) of the wheel frame vector v mapped by R1(ϑ) R3(ψ) (no translation).
     const auto map = [&](double vx, double vy, double vz) {
-      const double qy = sp * vx + cp * vy;
-      return std::pair<double, double>{ct * qy - st * vz, st * qy + ct * vz};
+      const auto v = pose.rotate(vx, vy, vz);
+      return std::pair<double, double>{v[1], v[2]};
     };
     GapDerivatives out;
     if (!(chi >= w.lower() && chi <= w.upper())) return out;
@@ -305,18 +305,14 @@ class ContactTracker {
     int tracked_count = 0;
   };
   // Sines and cosines of a pose.
-  struct Frame {
+  // The pose map (contact/detail/pose_frame.hpp) and the contact's δ of one side.
+  struct Frame : detail::PoseFrame<double> {
     explicit Frame(const Pose& p)
-        : cp(std::cos(p.yaw)),
-          sp(std::sin(p.yaw)),
-          ct(std::cos(p.roll)),
-          st(std::sin(p.roll)),
+        : detail::PoseFrame<double>(p.yaw, p.roll, p.y, p.z),
           sd(std::sin(p.delta)),
           cd(std::cos(p.delta)),
-          delta(p.delta),
-          y(p.y),
-          z(p.z) {}
-    double cp, sp, ct, st, sd, cd, delta, y, z;
+          delta(p.delta) {}
+    double sd, cd, delta;
   };
 
   static Pose pose_of(const ContactState& s, int side) {
@@ -420,8 +416,8 @@ class ContactTracker {
   double grid_gap(Side& d, const Frame& f, std::size_t k) const {
     const double sg = d.side == 0 ? 1.0 : -1.0;
     const double a = d.a[k], px = a * f.sd, pz = a * f.cd;
-    const double qy = f.sp * px + f.cp * d.py[k];
-    const double wy = f.ct * qy - f.st * pz + f.y, wz = f.st * qy + f.ct * pz + f.z;
+    const auto w = f.map(px, d.py[k], pz);
+    const double wy = w[1], wz = w[2];
     const double u = sg * wy - g_.d;
     const Table& t = tables_[static_cast<std::size_t>(d.side)];
     d.delta_star[k] = f.delta;

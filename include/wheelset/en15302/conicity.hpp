@@ -72,7 +72,7 @@ class DeltaRFunction {
   }
   // The equilibrium y0 with Δr(y0) = 0 nearest to y = 0 (bisection on a sign change).
   double equilibrium() const {
-    double best = 0.0, best_distance = INFINITY;
+    double best = 0.0, best_distance = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i + 1 < y_.size(); ++i) {
       if ((dr_[i] <= 0 && dr_[i + 1] >= 0) && dr_[i + 1] > dr_[i]) {
         const double y0 = y_[i] - dr_[i] * (y_[i + 1] - y_[i]) / (dr_[i + 1] - dr_[i]);
@@ -148,7 +148,7 @@ inline ConicityPoint equivalent_conicity(const DeltaRFunction& dr, double amplit
   out.extrapolated = ym < dr.lower() || yp > dr.upper();
   out.wavelength_factor = kinematic_wavelength_factor(dr, ym, yp);
   // Δr ≡ 0 over the orbit (a cylindrical tread): no restoring force, an infinite wavelength.
-  if (!(out.wavelength_factor > 0)) out.wavelength_factor = INFINITY;
+  if (!(out.wavelength_factor > 0)) out.wavelength_factor = std::numeric_limits<double>::infinity();
   out.nonlinear =
       4 * std::numbers::pi * std::numbers::pi / (out.wavelength_factor * out.wavelength_factor);
   // Regression and harmonic linearisation about the equilibrium.

@@ -78,9 +78,9 @@ struct DeltaRTable {
 };
 
 struct DeltaROptions {
-  double scan_step = 2e-5;       // [m] dense scan of the gap for every local minimum
-  double jump_tolerance = 1e-5;  // [m] bisection of a jump in y
-  double flange_angle = std::numbers::pi / 3.0;  // [rad] contact angles above this: flange
+  double scan_step = 2e-5;                    // [m] dense scan of the gap for every local minimum
+  double jump_tolerance = 1e-5;               // [m] bisection of a jump in y
+  double flange_angle = kFlangeContactAngle;  // [rad] contact angles above this: flange
   double end_margin = 1e-4;       // [m] a contact this close to the end of the common range
                                   // means the profiles do not reach the contact zone
   double distinct_minima = 5e-5;  // [m] minima closer than this are the same valley

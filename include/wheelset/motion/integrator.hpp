@@ -13,7 +13,7 @@
 //   kRoll: q = ϑ, the paper's own coordinates (ψ, ϑ); the contact comes from solve(ψ, ϑ).
 // The right-hand side solves the ten contact equations warm-started from the last state (kept in
 // the wrapper; a chord iteration, see solve_state(); no heap allocation, tested) and returns
-// (ψ̇, q̇, ẋ) per unit ω from the closed-form rates axis_rates(). If Newton fails (or the
+// (ψ̇, q̇, ẋ) per unit ω from the rates of motion/rates.hpp. If Newton fails (or the
 // solution is no longer a gap minimum) it returns a recoverable error and CVODE retries with a
 // smaller step. Adams–Moulton with fixed-point iteration (the problem is smooth and non-stiff).
 //
@@ -64,10 +64,15 @@
 #include "wheelset/contact/solver.hpp"
 #include "wheelset/contact/tracker.hpp"
 #include "wheelset/error.hpp"
+#include "wheelset/motion/detail/cvode_workspace.hpp"
 #include "wheelset/motion/detail/lu_solve.hpp"
 #include "wheelset/motion/rates.hpp"
 
 namespace wheelset {
+
+namespace detail {
+struct KinematicIntegratorAccess;
+}  // namespace detail
 
 enum class OrbitCoordinate {
   kLateral,  // state (ψ, y, x), ϑ from solve_at_lateral (default; robust for real profiles)
@@ -143,7 +148,8 @@ struct BackbonePoint {
   Orbit orbit;             // without trajectory
 };
 
-// CVODE workspace for one contact geometry; one orbit at a time (not thread-safe).
+// CVODE workspace for one contact geometry; one orbit at a time (not thread-safe: one integrator
+// per thread).
 class KinematicIntegrator {
  public:
   explicit KinematicIntegrator(ContactGeometry geometry, IntegratorOptions options = {},
@@ -151,41 +157,24 @@ class KinematicIntegrator {
       : solver_(std::move(geometry), solver_options),
         options_(options),
         tracker_(solver_.geometry(), options_.global, options_.tracker),
-        tolerance_(solver_options.tolerance) {
-    if (SUNContext_Create(nullptr, &ctx_) != 0)
-      throw ComputationError("CVODE: SUNContext_Create failed");
-    y_ = N_VNew_Serial(3, ctx_);
-    atol_ = N_VNew_Serial(3, ctx_);
-    mem_ = CVodeCreate(CV_ADAMS, ctx_);
-    if (!y_ || !atol_ || !mem_) {
-      release();
-      throw ComputationError("CVODE: allocation failed");
-    }
-    N_VConst(0.0, y_);
-    check(CVodeInit(mem_, &KinematicIntegrator::rhs, 0.0, y_), "CVodeInit");
-    check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
-    check(CVodeSetErrHandlerFn(mem_, &KinematicIntegrator::error_handler, this),
-          "CVodeSetErrHandlerFn");
-    nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
-    if (!nls_) {
-      release();
-      throw ComputationError("CVODE: SUNNonlinSol_FixedPoint failed");
-    }
-    check(CVodeSetNonlinearSolver(mem_, nls_), "CVodeSetNonlinearSolver");
-    check(CVodeSetMaxNumSteps(mem_, options_.max_steps), "CVodeSetMaxNumSteps");
-    check(CVodeSetMinStep(mem_, options_.min_step), "CVodeSetMinStep");
-    // CVODE's default step-growth threshold (1.5) is kept. Growing from 1.2 lets Adams climb from
-    // order 5 to 7-9 and halves the steps of a smooth orbit, but on the S1002 flange face it
-    // gives error bursts: periods wrong by up to 2e-7 relative at rtol 1e-10 (docs/theory.md).
-    if (options_.max_order > 0) check(CVodeSetMaxOrd(mem_, options_.max_order), "CVodeSetMaxOrd");
+        tolerance_(solver_options.tolerance),
+        cvode_(3, &KinematicIntegrator::rhs, this) {
+    void* mem = cvode_.memory();
+    cvode_.check(CVodeSetErrHandlerFn(mem, &KinematicIntegrator::error_handler, this),
+                 "CVodeSetErrHandlerFn");
+    cvode_.check(CVodeSetMaxNumSteps(mem, options_.max_steps), "CVodeSetMaxNumSteps");
+    cvode_.check(CVodeSetMinStep(mem, options_.min_step), "CVodeSetMinStep");
+    // CVODE's default step-growth threshold (1.5) is kept: growing from 1.2 halves the steps of
+    // smooth orbits but gives error bursts on the S1002 flange face (docs/theory.md).
+    if (options_.max_order > 0)
+      cvode_.check(CVodeSetMaxOrd(mem, options_.max_order), "CVodeSetMaxOrd");
     set_tolerances();
     const int n_roots = options_.detect_jumps ? 6 : 2;
-    check(CVodeRootInit(mem_, n_roots, &KinematicIntegrator::roots), "CVodeRootInit");
+    cvode_.check(CVodeRootInit(mem, n_roots, &KinematicIntegrator::roots), "CVodeRootInit");
     int direction[6] = {0, 0, -1, -1, -1, -1};
-    check(CVodeSetRootDirection(mem_, direction), "CVodeSetRootDirection");
-    check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
+    cvode_.check(CVodeSetRootDirection(mem, direction), "CVodeSetRootDirection");
+    cvode_.check(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn");
   }
-  ~KinematicIntegrator() { release(); }
   KinematicIntegrator(const KinematicIntegrator&) = delete;
   KinematicIntegrator& operator=(const KinematicIntegrator&) = delete;
 
@@ -236,26 +225,6 @@ class KinematicIntegrator {
     });
   }
 
-  // The CVODE callbacks on the current branch (a test hook: the right-hand side must not
-  // allocate). `state` is (ψ, q, x); returns CVODE's flag (0, or 1 if the contact cannot be
-  // solved). The warm start is the last solved contact, as during an orbit; begin() sets it.
-  void begin(const ContactState& s) {
-    current_ = s;
-    tracker_.reset(s);
-  }
-  int evaluate_rhs(double t, N_Vector state, N_Vector rates) { return rhs(t, state, rates, this); }
-  int evaluate_roots(double t, N_Vector state, double* g) { return roots(t, state, g, this); }
-  SUNContext context() const { return ctx_; }
-
- private:
-  static constexpr int kPhaseYaw = 0, kPhaseCoordinate = 1;
-  // [1/m] The fold event fires when the contact's gap curvature G*'' (fold_function()) falls
-  // below this, not at zero: past a fold the contact equations have no solution nearby, so the
-  // right-hand side fails there and CVODE never accepts a step on the far side of the root. Near
-  // a fold G*'' ∝ √(t_fold − t) (about 100 √rad/m on S1002), so this is ~1e-7 rad of spin early.
-  static constexpr double kFoldMargin = 0.05;
-
- public:
   // The true contact at the start of an orbit: continued from the centred state in small steps,
   // with the global check after each (switching to a competing contact that would penetrate).
   ContactState start_state(double amplitude, AmplitudeKind kind) const {
@@ -317,29 +286,32 @@ class KinematicIntegrator {
   }
 
  private:
-  void check(int flag, const char* what) {
-    if (flag < 0) {
-      release();
-      throw ComputationError(std::string("CVODE: ") + what + " failed (" + std::to_string(flag) +
-                             ")");
-    }
+  friend struct detail::KinematicIntegratorAccess;  // the test hooks below
+
+  // Test hooks (motion/detail/integrator_access.hpp, for the tests and benchmarks only): the
+  // CVODE callbacks on the current branch (the right-hand side must not allocate). `state` is
+  // (ψ, q, x); returns CVODE's flag (0, or 1 if the contact cannot be solved). The warm start is
+  // the last solved contact, as during an orbit; begin() sets it.
+  void begin(const ContactState& s) {
+    current_ = s;
+    tracker_.reset(s);
   }
+  int evaluate_rhs(double t, N_Vector state, N_Vector rates) { return rhs(t, state, rates, this); }
+  int evaluate_roots(double t, N_Vector state, double* g) { return roots(t, state, g, this); }
+  SUNContext context() const { return cvode_.context(); }
+
+  static constexpr int kPhaseYaw = 0, kPhaseCoordinate = 1;
+  // [1/m] The fold event fires when the contact's gap curvature G*'' (fold_function()) falls
+  // below this, not at zero: past a fold the contact equations have no solution nearby, so the
+  // right-hand side fails there and CVODE never accepts a step on the far side of the root. Near
+  // a fold G*'' ∝ √(t_fold − t) (about 100 √rad/m on S1002), so this is ~1e-7 rad of spin early.
+  static constexpr double kFoldMargin = 0.05;
+
   void set_tolerances() {
-    double* a = N_VGetArrayPointer(atol_);
+    double* a = N_VGetArrayPointer(cvode_.absolute_tolerances());
     a[0] = a[1] = options_.absolute_tolerance;
     a[2] = std::max(options_.absolute_tolerance, 1e-12);
-    if (mem_) CVodeSVtolerances(mem_, options_.relative_tolerance, atol_);
-  }
-  void release() {
-    if (mem_) CVodeFree(&mem_);
-    if (nls_) SUNNonlinSolFree(nls_);
-    if (y_) N_VDestroy(y_);
-    if (atol_) N_VDestroy(atol_);
-    if (ctx_) SUNContext_Free(&ctx_);
-    mem_ = nullptr;
-    nls_ = nullptr;
-    y_ = atol_ = nullptr;
-    ctx_ = nullptr;
+    CVodeSVtolerances(cvode_.memory(), options_.relative_tolerance, cvode_.absolute_tolerances());
   }
 
   double coordinate_of(const ContactState& s) const {
@@ -351,7 +323,7 @@ class KinematicIntegrator {
   // step instead of one per Newton iteration. It accepts exactly what ContactSolver's Newton
   // accepts (residual below its tolerance, on the profiles, gap minima on both sides) and hands
   // anything else to it (far starts, line search, failures).
-  ContactState solve_state(double psi, double q, const ContactState& guess) const {
+  ContactState solve_state(double psi, double q, const ContactState& guess) {
     const bool lateral = options_.coordinate == OrbitCoordinate::kLateral;
     const auto full = [&] {
       return lateral ? solver_.solve_at_lateral(q, psi, guess) : solver_.solve(psi, q, guess);
@@ -423,7 +395,7 @@ class KinematicIntegrator {
       return 1;  // recoverable: CVODE retries with a smaller step
     }
     self->current_ = s;
-    const Rates<double> r = axis_rates(self->solver_.geometry(), s.yaw, s.roll, s.X);
+    const Rates<double> r = rolling_rates(self->solver_.geometry(), s.yaw, s.roll, s.X);
     du[0] = r.yaw;
     du[1] = self->options_.coordinate == OrbitCoordinate::kLateral ? r.lateral : r.roll;
     du[2] = r.forward;
@@ -524,25 +496,13 @@ class KinematicIntegrator {
     out.trajectory.push_back(p);
   }
 
+  // One orbit from `start`, in three phases: start_orbit() puts CVODE on the event surface of
+  // `phase_root`; then one CVODE step at a time, each accepted step either an event (switches of
+  // the contact branch, half-period crossings: handle_events()) or a plain step (the tracker:
+  // track()); finish() evaluates the period, wavelength and closure.
   void run(const ContactState& start, int phase_root, int periods, Orbit& out) {
-    out.start = start;
-    current_ = start;
-    root_key_[0] = std::numeric_limits<double>::quiet_NaN();
-    chord_valid_ = false;  // an orbit does not depend on the one before
-    rhs_failures_ = 0;
-    last_error_.clear();
-    double* u = N_VGetArrayPointer(y_);
-    u[0] = phase_root == kPhaseYaw ? 0.0 : start.yaw;  // exactly on the event surface
-    u[1] = phase_root == kPhaseCoordinate ? 0.0 : coordinate_of(start);
-    u[2] = 0.0;
-    if (CVodeReInit(mem_, 0.0, y_) < 0) {
-      out.message = "CVodeReInit failed";
-      return;
-    }
-    record(0.0, u, start, out);
-    scan_base_ = tracker_.full_scans();
-    tracker_.options().every_step = options_.tracker.every_step;
-    if (options_.detect_jumps) tracker_.reset(start);
+    double* u = N_VGetArrayPointer(cvode_.state());
+    if (!start_orbit(start, phase_root, u, out)) return;
     const int needed = 2 * periods;
     int crossings = 0;
     double t = 0.0;
@@ -551,17 +511,9 @@ class KinematicIntegrator {
         out.message = "more than max_steps steps at t = " + std::to_string(t);
         break;
       }
-      const int flag = CVode(mem_, options_.max_time, y_, &t, CV_ONE_STEP);
+      const int flag = CVode(cvode_.memory(), options_.max_time, cvode_.state(), &t, CV_ONE_STEP);
       if (flag < 0) {
-        out.message = "CVODE failed at t = " + std::to_string(t) + " (flag " +
-                      std::to_string(flag) + ", " + last_error_ + ")";
-        if (flag == CV_REPTD_RHSFUNC_ERR || flag == CV_CONV_FAILURE || flag == CV_ERR_FAILURE ||
-            flag == CV_FIRST_RHSFUNC_ERR)
-          out.message +=
-              "; CVODE cannot step past this point: the contact branch ends here (a fold the "
-              "gap-curvature events did not catch, or the contact leaves the profile; contact "
-              "at the stop: " +
-              std::string(to_string(solve_state(u[0], u[1], current_).status)) + ")";
+        out.message = failure_message(flag, t, u);
         break;
       }
       // The root function has usually just solved this state from the same warm start.
@@ -570,32 +522,9 @@ class KinematicIntegrator {
                            : solve_state(u[0], u[1], current_);
       if (s.ok()) current_ = s;
       if (flag == CV_ROOT_RETURN) {
-        int info[6] = {0, 0, 0, 0, 0, 0};
-        CVodeGetRootInfo(mem_, info);
-        bool reinit = false;
-        for (int side = 0; side < 2 && options_.detect_jumps; ++side) {
-          const bool gap = info[2 + side] != 0, fold = info[4 + side] != 0;
-          if (!gap && !fold) continue;
-          if (static_cast<int>(out.jumps.size()) >= options_.max_jumps ||
-              !switch_branch(t, u[0], u[1], side, !gap, out)) {
-            // A competing minimum touches, or the gap curvature is merely small (a nearly
-            // conformal contact), but there is no distinct branch to move to: go on. A true end
-            // of the branch stops CVODE later, with its message.
-            continue;
-          }
-          reinit = true;
-        }
-        if (reinit) {
-          s = current_;
-          tracker_.reset(s);
-          count_work(out);
-          if (CVodeReInit(mem_, t, y_) < 0) {
-            out.message = "CVodeReInit failed after a jump";
-            break;
-          }
-        }
-        record(t, u, s, out);
-        if (info[phase_root] != 0 && t > 0.0) {
+        bool half_period = false;
+        if (!handle_events(t, u, phase_root, s, half_period, out)) break;
+        if (half_period && t > 0.0) {
           ++crossings;
           if (crossings == 1) out.half_period = t;
           if (crossings == needed) {
@@ -619,12 +548,83 @@ class KinematicIntegrator {
     finish(out, t, u, periods, false);
   }
 
+  // Resets the per-orbit state (an orbit does not depend on the one before) and CVODE at the
+  // start, exactly on the event surface of `phase_root`. False (with the message) on failure.
+  bool start_orbit(const ContactState& start, int phase_root, double* u, Orbit& out) {
+    out.start = start;
+    current_ = start;
+    root_key_[0] = std::numeric_limits<double>::quiet_NaN();
+    chord_valid_ = false;
+    rhs_failures_ = 0;
+    last_error_.clear();
+    u[0] = phase_root == kPhaseYaw ? 0.0 : start.yaw;
+    u[1] = phase_root == kPhaseCoordinate ? 0.0 : coordinate_of(start);
+    u[2] = 0.0;
+    if (CVodeReInit(cvode_.memory(), 0.0, cvode_.state()) < 0) {
+      out.message = "CVodeReInit failed";
+      return false;
+    }
+    record(0.0, u, start, out);
+    scan_base_ = tracker_.full_scans();
+    tracker_.options().every_step = options_.tracker.every_step;
+    if (options_.detect_jumps) tracker_.reset(start);
+    return true;
+  }
+
+  // Why CVODE stopped with `flag` < 0 at t.
+  std::string failure_message(int flag, double t, const double* u) {
+    std::string message = "CVODE failed at t = " + std::to_string(t) + " (flag " +
+                          std::to_string(flag) + ", " + last_error_ + ")";
+    if (flag == CV_REPTD_RHSFUNC_ERR || flag == CV_CONV_FAILURE || flag == CV_ERR_FAILURE ||
+        flag == CV_FIRST_RHSFUNC_ERR)
+      message +=
+          "; CVODE cannot step past this point: the contact branch ends here (a fold the "
+          "gap-curvature events did not catch, or the contact leaves the profile; contact "
+          "at the stop: " +
+          std::string(to_string(solve_state(u[0], u[1], current_).status)) + ")";
+    return message;
+  }
+
+  // At a root of the event functions: switches the branch of every side whose gap or fold event
+  // fired (re-initialising CVODE there), records the state, and says whether the phase event of
+  // `phase_root` (a half period) fired. False (with the message) if CVODE cannot restart.
+  bool handle_events(double t, const double* u, int phase_root, ContactState& s, bool& half_period,
+                     Orbit& out) {
+    int info[6] = {0, 0, 0, 0, 0, 0};
+    CVodeGetRootInfo(cvode_.memory(), info);
+    bool reinit = false;
+    for (int side = 0; side < 2 && options_.detect_jumps; ++side) {
+      const bool gap = info[2 + side] != 0, fold = info[4 + side] != 0;
+      if (!gap && !fold) continue;
+      if (static_cast<int>(out.jumps.size()) >= options_.max_jumps ||
+          !switch_branch(t, u[0], u[1], side, !gap, out)) {
+        // A competing minimum touches, or the gap curvature is merely small (a nearly
+        // conformal contact), but there is no distinct branch to move to: go on. A true end
+        // of the branch stops CVODE later, with its message.
+        continue;
+      }
+      reinit = true;
+    }
+    if (reinit) {
+      s = current_;
+      tracker_.reset(s);
+      count_work(out);
+      if (CVodeReInit(cvode_.memory(), t, cvode_.state()) < 0) {
+        out.message = "CVodeReInit failed after a jump";
+        return false;
+      }
+    }
+    record(t, u, s, out);
+    half_period = info[phase_root] != 0;
+    return true;
+  }
+
   // After an accepted step: update the followed minima; if one already penetrates (the events
   // missed it), switch there (counted).
   bool track(double t, double* u, ContactState& s, Orbit& out) {
     double h_last = 0.0, h_next = 0.0;
-    CVodeGetLastStep(mem_, &h_last);
-    CVodeGetCurrentStep(mem_, &h_next);
+    CVodeGetLastStep(cvode_.memory(), &h_last);
+    CVodeGetCurrentStep(cvode_.memory(), &h_next);
     const std::array<double, 2> lowest = tracker_.update(s, h_last > 0 ? h_next / h_last : 1.0);
     bool reinit = false;
     for (int side = 0; side < 2; ++side) {
@@ -642,7 +642,7 @@ class KinematicIntegrator {
       s = current_;
       tracker_.reset(s);
       count_work(out);
-      CVodeReInit(mem_, t, y_);
+      CVodeReInit(cvode_.memory(), t, cvode_.state());
     }
     return true;
   }
@@ -650,8 +650,8 @@ class KinematicIntegrator {
   // Adds CVODE's counters (since the last (re)initialisation) to the orbit's.
   void count_work(Orbit& out) const {
     long steps = 0, nfe = 0;
-    CVodeGetNumSteps(mem_, &steps);
-    CVodeGetNumRhsEvals(mem_, &nfe);
+    CVodeGetNumSteps(cvode_.memory(), &steps);
+    CVodeGetNumRhsEvals(cvode_.memory(), &nfe);
     out.steps += steps;
     out.rhs_evaluations += nfe;
   }
@@ -675,17 +675,14 @@ class KinematicIntegrator {
 
   ContactSolver solver_;
   IntegratorOptions options_;
-  ContactTracker tracker_;  // competing minima of both sides (the gap events)
-  double tolerance_;        // the contact solver's
-  SUNContext ctx_ = nullptr;
-  N_Vector y_ = nullptr, atol_ = nullptr;
-  void* mem_ = nullptr;
-  SUNNonlinearSolver nls_ = nullptr;
-  ContactState current_;  // warm start of every contact solve (the current branch)
+  ContactTracker tracker_;        // competing minima of both sides (the gap events)
+  double tolerance_;              // the contact solver's
+  detail::CvodeWorkspace cvode_;  // owns every CVODE resource
+  ContactState current_;          // warm start of every contact solve (the current branch)
   long rhs_failures_ = 0;
   long scan_base_ = 0;  // tracker_.full_scans() at the start of the orbit
-  mutable Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> chord_;  // solve_state()'s LU
-  mutable bool chord_valid_ = false;
+  Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> chord_;  // solve_state()'s LU
+  bool chord_valid_ = false;
   ContactState root_state_;  // the last contact solved by the root function, at (ψ, q) =
   std::array<double, 2> root_key_{std::numeric_limits<double>::quiet_NaN(), 0.0};
   std::string last_error_;

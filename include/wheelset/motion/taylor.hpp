@@ -12,14 +12,11 @@
 // Method: a truncated bivariate Taylor-series scalar (BivariateSeries<N>, order N in (ψ, ϑ))
 // flows through refine_contact (Newton steps with the Jacobian frozen at the exact solution X = 0
 // of the origin; each step adds one correct order, N + 1 steps are taken) and then through the
-// rolling-without-slip equations (eq. 5). Nested ceres::Jet cannot be used with the library as it
-// is: contact_residual, refine_contact, rolling_rates and the profile curves construct the scalar
-// as T(double), which Jet<Jet<double, 2>, 2> does not allow (its constructor takes the inner Jet,
-// explicitly). BivariateSeries<N> is constructible from double, so refine_contact and
-// contact_residual are used unchanged. rolling_rates<T> solves its 6×5 system by column-pivoting
-// Householder QR, whose pivoting and zero-tail tests would look only at the value part, which at
-// the origin is exactly zero for many entries; rolling_rates_series() below solves the same
-// equations by a branch-free elimination instead (the tests check it against rolling_rates).
+// rolling-without-slip equations (eq. 5, motion/rates.hpp, branch-free and so valid for the
+// series). Nested ceres::Jet cannot be used with the library as it is: contact_residual,
+// refine_contact, rolling_rates and the profile curves construct the scalar as T(double), which
+// Jet<Jet<double, 2>, 2> does not allow (its constructor takes the inner Jet, explicitly);
+// BivariateSeries<N> is constructible from double, so every formula is used unchanged.
 //
 // Linear frequency (model notes): α² = −a01 b10 ω², with a01 = −E_r/(E_r − E_w), b10 = h r/d,
 // E_r = d c2r − h(1+h²), E_w = d c2w − h(1+h²); the corrected eq. (8) is linear_kinematics().
@@ -147,7 +144,7 @@ TaylorCoefficients taylor_coefficients_of_order(const ContactGeometry& g) {
   exact.X.setZero();  // exact by symmetry
   const S psi = S::variable(0), theta = S::variable(1);
   const Vector10<S> X = refine_contact<S>(solver, psi, theta, exact, N + 1);
-  const Rates<S> r = rolling_rates_series<S>(g, psi, theta, X);
+  const Rates<S> r = rolling_rates<S>(g, psi, theta, X);
   TaylorCoefficients out;
   out.order = N;
   for (int i = 0; i <= N; ++i)

@@ -10,7 +10,7 @@ namespace detail {
 // x = A⁻¹ b from the partial-pivoting LU of a fixed-size A (P A = L U, L unit lower): the same
 // arithmetic as Eigen's PartialPivLU::solve, written out so that the compiler unrolls it (Eigen
 // takes its general triangular-solve kernels at this size). The chord iteration of the
-// right-hand side solves two or three times per call; this saved ~4 % of an S1002 orbit.
+// right-hand side solves two or three times per call (measurements: docs/theory.md, "Cost").
 template <int N>
 Eigen::Matrix<double, N, 1> lu_solve(const Eigen::PartialPivLU<Eigen::Matrix<double, N, N>>& lu,
                                      const Eigen::Matrix<double, N, 1>& b) {

@@ -1,0 +1,109 @@
+// ContactTracker (contact/tracker.hpp) on its own, without CVODE: along a fixed sequence of poses
+// of S1002 on UIC60 at 1:40 (lateral 0 … 0.5 mm with yaw, through a two-point contact), the
+// tracker's followed minima
+// must agree with the whole-wheel global check (contact/global_check.hpp, fine scan, every
+// minimum polished), an independent exhaustive method:
+//  - wherever the global check sees a competing minimum below the tracking threshold (10 µm of
+//    touching), the tracker's event gap equals its gap (both polish the same valley: to 1e-8 m);
+//  - the tracker never reports a followed gap lower than the global minimum (it cannot invent a
+//    penetration), and sees every penetration the global check sees (a negative update value).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "wheelset/contact/global_check.hpp"
+#include "wheelset/contact/tracker.hpp"
+#include "wheelset/io/csv.hpp"
+#include "wheelset/track/centred_contact.hpp"
+
+// One namespace per file: the folder is compiled as one unity translation unit.
+namespace test_contact_tracker {
+
+using namespace wheelset;
+
+ContactGeometry s1002_uic60() {
+  const std::string dir = WHEELSET_PROFILE_DIR;
+  const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
+                    ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), TrackSetup{});
+  return symmetric_geometry(find_centred_contact(track));
+}
+
+// Poses along y (paper's frame, toward +e2) with a yaw that follows it, solved from the previous
+// one: small pose changes, as between integrator steps, on one branch of the contact, from the
+// centre through the first two-point contact of S1002/UIC60 (y ≈ 0.21 mm, where a competing
+// minimum reaches zero) until the branch folds (≈ 0.5 mm).
+std::vector<ContactState> pose_sequence(const ContactSolver& solver) {
+  std::vector<ContactState> out;
+  ContactState s = solver.solve_at_lateral(0.0, 0.0);
+  for (int k = 0; k <= 200; ++k) {
+    const double y = 2.5e-6 * k, yaw = 0.4 * y;  // 0.4 mrad per mm
+    ContactState next = solver.solve_at_lateral(y, yaw, s);
+    if (!next.ok()) break;
+    out.push_back(next);
+    s = next;
+  }
+  return out;
+}
+
+TEST(ContactTracker, FollowedMinimaAgreeWithTheGlobalCheckAlongFixedPoses) {
+  const ContactGeometry g = s1002_uic60();
+  const ContactSolver solver(g);
+  const std::vector<ContactState> poses = pose_sequence(solver);
+  ASSERT_GT(poses.size(), 100u);
+  const GlobalCheckOptions global;
+  ContactTracker tracker(g, global);
+  tracker.reset(poses.front());
+  int compared = 0, penetrations_global = 0, penetrations_tracker = 0;
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    const ContactState& s = poses[i];
+    const std::array<double, 2> lowest = tracker.update(s);
+    const auto reference = competing_contacts(g, s, global.fine());
+    for (int side = 0; side < 2; ++side) {
+      const auto& ref = reference[static_cast<std::size_t>(side)];
+      const double event = tracker.event_gap(s, side);
+      // Never below the exhaustive minimum (beyond the polish tolerance).
+      if (ref.found) {
+        EXPECT_GE(event, ref.gap - 1e-8) << "pose " << i << " side " << side;
+      }
+      // Below the tracking threshold (ContactTrackerOptions::track) the tracker must follow it.
+      if (ref.found && ref.gap < 0.5 * ContactTrackerOptions{}.track) {
+        EXPECT_NEAR(event, ref.gap, 1e-8) << "pose " << i << " side " << side;
+        ++compared;
+      }
+      penetrations_global += ref.found && ref.gap < -1e-9;
+      penetrations_tracker += lowest[static_cast<std::size_t>(side)] < -1e-9;
+    }
+  }
+  EXPECT_GT(compared, 10);            // the sequence passes competing minima close to contact
+  EXPECT_GT(penetrations_global, 0);  // past the two-point contact at y ≈ 0.21 mm
+  EXPECT_EQ(penetrations_tracker, penetrations_global);
+}
+
+TEST(ContactTracker, EveryStepConfigurationGivesTheSameEventGaps) {
+  // The bounded re-evaluation against the reference configuration that evaluates the whole
+  // grid at every step (ContactTrackerOptions::every_step): the same followed gaps.
+  const ContactGeometry g = s1002_uic60();
+  const ContactSolver solver(g);
+  const std::vector<ContactState> poses = pose_sequence(solver);
+  ContactTrackerOptions every;
+  every.every_step = true;
+  ContactTracker bounded(g, GlobalCheckOptions{}), reference(g, GlobalCheckOptions{}, every);
+  bounded.reset(poses.front());
+  reference.reset(poses.front());
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    bounded.update(poses[i]);
+    reference.update(poses[i]);
+    for (int side = 0; side < 2; ++side) {
+      const double a = bounded.event_gap(poses[i], side), b = reference.event_gap(poses[i], side);
+      if (std::min(a, b) < 1e-4) {
+        EXPECT_NEAR(a, b, 1e-9) << "pose " << i << " side " << side;
+      }
+    }
+  }
+  EXPECT_LE(bounded.full_scans(), reference.full_scans());
+}
+
+}  // namespace test_contact_tracker
