@@ -38,7 +38,8 @@ struct Options {
   double rtol = 1e-10;
   std::string format = "text";
   bool quiet = false, verbose = false, no_plots = false;
-  bool progress = false;  // progress lines on stderr (set when stderr is a terminal)
+  bool force_replace = false;  // --force-replace: move a foreign --out folder aside, delete nothing
+  bool progress = false;       // progress lines on stderr (set when stderr is a terminal)
 
   bool is_local() const { return !local.empty(); }
   bool is_asymmetric() const {

@@ -151,7 +151,11 @@ int run_cli(int argc, char** argv) {
       ->check(CLI::Range(1e-13, 1e-3));
   app.add_option("--out", o.out_dir,
                  "write results.json, CSV tables and plots (PNG, SVG) into this folder "
-                 "(created; replaced if it holds an earlier wheelset-kin result)");
+                 "(created; replaced only if it holds exactly an earlier wheelset-kin result, as "
+                 "its manifest .wheelset-kin-output.json lists it)");
+  app.add_flag("--force-replace", o.force_replace,
+               "with --out: move a folder that is not a wheelset-kin result aside to "
+               "DIR.old-<time> instead of refusing it (nothing is deleted)");
   app.add_flag("--no-plots", o.no_plots, "with --out: CSV and JSON only, no plots");
   app.add_option("--format", o.format, "report format on stdout")
       ->capture_default_str()
@@ -199,8 +203,17 @@ int run_cli(int argc, char** argv) {
     };
     const Result res = compute(o, report);
     const auto before_output = std::chrono::steady_clock::now();
-    if (!o.out_dir.empty()) write_output_folder(o, res, report);
+    ReplaceOutcome outcome;
+    if (!o.out_dir.empty()) outcome = write_output_folder(o, res, report);
     progress.clear();
+    if (!outcome.moved_aside.empty() && !o.quiet)
+      fmt::print(stderr, "wheelset-kin: --force-replace: the earlier {} was moved to {}\n",
+                 o.out_dir, outcome.moved_aside.string());
+    if (!outcome.old_kept.empty())
+      fmt::print(stderr,
+                 "wheelset-kin: warning: the earlier result changed during the run and was kept "
+                 "at {}; delete it when it is not needed\n",
+                 outcome.old_kept.string());
     if (o.verbose) {
       for (const auto& [stage, seconds] : res.timings)
         fmt::print(stderr, "wheelset-kin: {:<36} {:7.3f} s\n", stage, seconds);

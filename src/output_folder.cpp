@@ -1,7 +1,6 @@
 #include "output_folder.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -12,6 +11,11 @@
 
 #include "plots.hpp"
 #include "report.hpp"
+#include "result_folder.hpp"
+
+#ifndef WHEELSET_VERSION
+#define WHEELSET_VERSION "unknown"
+#endif
 
 namespace wheelset::cli {
 namespace {
@@ -417,47 +421,17 @@ void write_plots(
 
 }  // namespace
 
-namespace {
-struct FolderPaths {
-  fs::path final_dir, parent;
-};
-
-FolderPaths folder_paths(const std::string& out_dir) {
-  fs::path target = fs::absolute(fs::path(out_dir)).lexically_normal();
-  if (!target.has_filename()) target = target.parent_path();  // "dir/" → "dir"
-  return {target, target.parent_path()};
-}
-}  // namespace
-
 void check_output_folder(const Options& o) {
-  const fs::path final_dir = folder_paths(o.out_dir).final_dir;
-  std::error_code ec;
-  if (!fs::exists(final_dir, ec)) return;
-  if (!fs::is_directory(final_dir, ec))
-    throw OutputError(fmt::format("--out {}: exists and is not a folder; choose another name",
-                                  final_dir.string()));
-  if (!fs::is_empty(final_dir, ec) && !fs::exists(final_dir / "results.json", ec))
-    throw OutputError(
-        fmt::format("--out {}: the folder exists and does not hold an earlier wheelset-kin result; "
-                    "choose a new or empty folder",
-                    final_dir.string()));
+  check_replaceable(o.out_dir, o.force_replace);
 }
 
-void write_output_folder(
+ReplaceOutcome write_output_folder(
     const Options& o, const Result& res,
     const std::function<void(const std::string&, std::size_t, std::size_t)>& progress) {
   check_output_folder(o);
-  const auto [final_dir, parent] = folder_paths(o.out_dir);
+  const fs::path final_dir = resolve_output_path(o.out_dir);
+  const fs::path partial = make_partial_folder(final_dir);
   std::error_code ec;
-  fs::create_directories(parent, ec);
-  if (ec)
-    throw OutputError(fmt::format("--out: cannot create {}: {}", parent.string(), ec.message()));
-  const std::string unique = std::to_string(getpid());
-  const fs::path partial = parent / ("." + final_dir.filename().string() + ".partial-" + unique);
-  fs::remove_all(partial, ec);
-  if (!fs::create_directory(partial, ec) || ec)
-    throw OutputError(fmt::format("--out: cannot create {}: {}", partial.string(),
-                                  ec ? ec.message() : "it exists"));
   try {
     // The plots (PLplot, this thread only) while another thread writes the tables.
     auto tables = std::async(std::launch::async, [&] {
@@ -468,12 +442,9 @@ void write_output_folder(
     });
     if (!o.no_plots) write_plots(partial, res, progress);
     tables.get();
-    // Move into place: the old result (if any) aside, the new one in, the old one removed.
-    const fs::path old = parent / ("." + final_dir.filename().string() + ".old-" + unique);
-    const bool replacing = fs::exists(final_dir, ec);
-    if (replacing) fs::rename(final_dir, old);
-    fs::rename(partial, final_dir);
-    if (replacing) fs::remove_all(old, ec);
+    Manifest manifest;
+    manifest.version = WHEELSET_VERSION;
+    return replace_atomically(partial, final_dir, std::move(manifest), o.force_replace);
   } catch (const fs::filesystem_error& e) {
     fs::remove_all(partial, ec);
     throw OutputError(fmt::format("--out {}: {}", final_dir.string(), e.what()));

@@ -1,28 +1,26 @@
 // --out DIR: results.json, the CSV tables (contact functions, EN 15302 Δr, conicity, backbone,
-// jumps, one trajectory per orbit) and the plots (PNG and SVG). Everything is written into a
-// temporary folder beside DIR that is renamed to DIR at the end, so a failed run never leaves a
-// folder that looks complete.
+// jumps, one trajectory per orbit), the plots (PNG and SVG) and, last, the manifest that marks
+// the folder as ours. Everything is written into a hidden folder beside DIR that replaces DIR at
+// the end (result_folder.hpp: what may be replaced, the crash-safe swap), so a failed run never
+// leaves a folder that looks complete.
 #pragma once
 
 #include <functional>
-#include <stdexcept>
 #include <string>
 
 #include "analysis.hpp"
+#include "result_folder.hpp"
 
 namespace wheelset::cli {
 
-// A file or folder that cannot be written; the message names it and says what to do.
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// Throws OutputError if --out names something that must not be replaced (a file, or a folder
-// that is neither empty nor an earlier result). Called before the computation, to fail fast.
+// Throws OutputError if --out names something that must not be replaced (result_folder.hpp: a
+// file, a protected folder, a folder that is neither empty nor an earlier result of ours, unless
+// --force-replace). Called before the computation, to fail fast.
 void check_output_folder(const Options& options);
 
-void write_output_folder(
+// Writes the result and puts it in place; says where a foreign folder was moved
+// (--force-replace) or an old result kept because it changed during the run.
+ReplaceOutcome write_output_folder(
     const Options& options, const Result& result,
     const std::function<void(const std::string&, std::size_t, std::size_t)>& progress = {});
 

@@ -14,3 +14,12 @@ add_executable(test_plots test_plots.cpp)
 target_link_libraries(test_plots PRIVATE wheelset_cli wheelset_plplot wheelset_build_flags
                       GTest::gtest_main)
 gtest_discover_tests(test_plots PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+
+# The safety rules of --out (result_folder.hpp), in-process and through the executable.
+add_executable(test_output_folder test_output_folder.cpp)
+target_link_libraries(test_output_folder PRIVATE wheelset_cli wheelset_build_flags GTest::gtest_main)
+target_compile_definitions(test_output_folder PRIVATE
+  WHEELSET_CLI="$<TARGET_FILE:wheelset-kin>"
+  WHEELSET_PROFILE_DIR="${WHEELSET_PROFILE_DIR}")
+add_dependencies(test_output_folder wheelset-kin)
+gtest_discover_tests(test_output_folder PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
