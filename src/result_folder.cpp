@@ -148,7 +148,7 @@ std::vector<ManifestFile> list_files(const fs::path& dir) {
   std::vector<ManifestFile> out;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     const auto status = e.symlink_status();
-    const std::string rel = fs::relative(e.path(), dir).generic_string();
+    const std::string rel = e.path().lexically_relative(dir).generic_string();
     if (rel == manifest_name() || fs::is_directory(status)) continue;
     if (!fs::is_regular_file(status))
       throw OutputError(fmt::format("--out: {} is not a regular file", e.path().string()));
@@ -245,7 +245,8 @@ FolderCheck classify_existing_folder(const fs::path& dir, const Expected& expect
   {
     fs::recursive_directory_iterator it(dir, ec), end;
     for (; !ec && it != end; it.increment(ec))
-      entries.push_back({fs::relative(it->path(), dir).generic_string(), it->symlink_status()});
+      entries.push_back(
+          {it->path().lexically_relative(dir).generic_string(), it->symlink_status()});
     if (ec) return foreign(dir, fmt::format("cannot be read completely ({})", ec.message()));
   }
   if (entries.empty()) {

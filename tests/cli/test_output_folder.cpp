@@ -50,7 +50,7 @@ std::map<std::string, std::string> tree(const fs::path& dir) {
   std::map<std::string, std::string> out;
   if (!fs::exists(fs::symlink_status(dir))) return out;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const std::string rel = fs::relative(e.path(), dir).generic_string();
+    const std::string rel = e.path().lexically_relative(dir).generic_string();
     if (e.is_symlink())
       out[rel] = "->" + fs::read_symlink(e.path()).string();
     else if (e.is_regular_file())
