@@ -20,11 +20,11 @@ target_link_libraries(wheelset_cli PUBLIC wheelset::kin
                       PRIVATE CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json wheelset_plplot
                               Threads::Threads wheelset_build_flags)
 # The library's headers instantiate most of their templates when parsed (motion/integrator.hpp
-# alone takes ~20 s of g++), so the CLI's sources are compiled in two unity groups (plots.cpp, which does not
-# include them, on its own).
+# alone takes ~20 s of g++), so the CLI's sources are compiled in two unity groups (plots.cpp and
+# result_folder.cpp, which do not include them, on their own).
 if(WHEELSET_UNITY)
   set_target_properties(wheelset_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
   set_source_files_properties(analysis.cpp output_folder.cpp local_profiles.cpp
                               PROPERTIES UNITY_GROUP compute)
-  set_source_files_properties(cli.cpp report.cpp result_folder.cpp PROPERTIES UNITY_GROUP report)
+  set_source_files_properties(cli.cpp report.cpp PROPERTIES UNITY_GROUP report)
 endif()
