@@ -7,8 +7,11 @@
 #include "wheelset/scalar.hpp"
 
 #include "wheelset/profile/curve.hpp"
+#include "wheelset/profile/instrument.hpp"
+#include "wheelset/profile/noise.hpp"
 #include "wheelset/profile/points.hpp"
 #include "wheelset/profile/smoothing.hpp"
+#include "wheelset/profile/smoothing_criterion.hpp"
 #include "wheelset/profile/spline.hpp"
 #include "wheelset/profile/standard.hpp"
 
