@@ -13,7 +13,7 @@ target_link_libraries(wheelset_plplot INTERFACE ${PLPLOT_LIBRARY} ZLIB::ZLIB)
 # The CLI's own code: options (cli), the computation (analysis), --local profiles, the report
 # (text, JSON), the --out folder (CSV, plots). The executable in apps/ only calls run_cli().
 add_library(wheelset_cli STATIC cli.cpp analysis.cpp local_profiles.cpp report.cpp
-                                output_folder.cpp plots.cpp)
+                                output_folder.cpp plots.cpp perturb.cpp)
 target_include_directories(wheelset_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wheelset_cli PRIVATE WHEELSET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wheelset_cli PUBLIC wheelset::kin
@@ -26,5 +26,5 @@ if(WHEELSET_UNITY)
   set_target_properties(wheelset_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
   set_source_files_properties(analysis.cpp output_folder.cpp local_profiles.cpp
                               PROPERTIES UNITY_GROUP compute)
-  set_source_files_properties(cli.cpp report.cpp PROPERTIES UNITY_GROUP report)
+  set_source_files_properties(cli.cpp report.cpp perturb.cpp PROPERTIES UNITY_GROUP report)
 endif()

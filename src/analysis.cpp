@@ -9,7 +9,9 @@
 
 #include "wheelset/io/any.hpp"
 #include "wheelset/io/write.hpp"
+#include "wheelset/profile/noise.hpp"
 #include "wheelset/profile/smoothing.hpp"
+#include "wheelset/profile/smoothing_criterion.hpp"
 
 namespace wheelset::cli {
 namespace {
@@ -36,10 +38,26 @@ ProfileCurve profile_curve(const ProfilePoints& points, double smoothing_mm,
   return ProfileCurve::from_points(cleaned.points);
 }
 
-Track place(const Result& res, const Options& o, double smoothing_mm,
-            std::vector<std::string>* notes = nullptr) {
-  return Track(profile_curve(res.wheel_points, smoothing_mm, notes),
-               profile_curve(res.rail_points, smoothing_mm, notes), track_setup(o));
+Track place(const Result& res, const Options& o, double wheel_smoothing_mm,
+            double rail_smoothing_mm, std::vector<std::string>* notes = nullptr) {
+  return Track(profile_curve(res.wheel_points, wheel_smoothing_mm, notes),
+               profile_curve(res.rail_points, rail_smoothing_mm, notes), track_setup(o));
+}
+
+// The noise level of a profile and the smoothing it gets: --smoothing if given (>= 0), else 0
+// for a generated profile and the discrepancy principle for a measured one.
+ProfileNoise profile_noise(const ProfilePoints& points, const Options& o) {
+  ProfileNoise n;
+  const NoiseEstimate e = estimate_noise(points);
+  n.sigma_mm = e.sigma * 1e3;
+  n.measured = !e.is_generated();
+  if (o.smoothing_mm >= 0) {
+    n.smoothing_mm = o.smoothing_mm;
+  } else if (n.measured) {
+    n.smoothing_mm = discrepancy_smoothing(points, e.sigma).filter_wavelength * 1e3;
+    n.automatic = true;
+  }
+  return n;
 }
 
 // The EN 15302 part for different left and right profiles (or diameters).
@@ -56,8 +74,9 @@ void compute_asymmetric(const Options& o, Result& res,
   }
   TrackSetup right = track_setup(o);
   if (o.radius_right_mm > 0) right.nominal_radius = o.radius_right_mm * 1e-3;
-  res.track_right.emplace(profile_curve(wheel_right, o.smoothing_mm),
-                          profile_curve(rail_right, o.smoothing_mm), right);
+  res.track_right.emplace(profile_curve(wheel_right, profile_noise(wheel_right, o).smoothing_mm),
+                          profile_curve(rail_right, profile_noise(rail_right, o).smoothing_mm),
+                          right);
   res.contact_right = find_centred_contact(*res.track_right);
   for (const auto& w : res.contact_right.warnings) res.warnings.push_back("right side: " + w);
   res.en15302 = independent_wheels_delta_r(*res.track, *res.track_right, kTableHalfWidth, 1e-4);
@@ -174,8 +193,11 @@ Result compute(const Options& o,
         check_rail_inclination(res.rail_points, track_setup(o).rail_inclination);
     if (!tilt.empty()) res.warnings.push_back(tilt);
     report("placing the profiles, centred contact", 0, 1);
+    res.wheel_noise = profile_noise(res.wheel_points, o);
+    res.rail_noise = profile_noise(res.rail_points, o);
     std::vector<std::string> smoothing_notes;
-    res.track.emplace(place(res, o, o.smoothing_mm, &smoothing_notes));
+    res.track.emplace(
+        place(res, o, res.wheel_noise.smoothing_mm, res.rail_noise.smoothing_mm, &smoothing_notes));
     if (o.verbose)
       for (const auto& n : smoothing_notes) std::cerr << n << '\n';
     res.contact = find_centred_contact(*res.track);
@@ -196,18 +218,24 @@ Result compute(const Options& o,
     });
     res.conicity_source = "EN 15302 dr (independent wheels, no roll)";
     // The effect of smoothing: the same quantities at a second smoothing level.
-    other_smoothing = o.smoothing_check_mm >= 0 ? o.smoothing_check_mm
-                                                : (o.smoothing_mm > 0 ? 2 * o.smoothing_mm : 1.0);
-    if (other_smoothing > 0 && other_smoothing != o.smoothing_mm)
-      smoothing = std::async(
-          std::launch::async, [&res, &o, other_smoothing]() -> std::optional<SmoothingLevel> {
-            try {
-              const Track t2 = place(res, o, other_smoothing);
-              return smoothing_level(t2, find_centred_contact(t2), other_smoothing);
-            } catch (const InputError&) {
-              return std::nullopt;
-            }
-          });
+    // Automatic smoothing: twice each profile's wavelength (the level reported is the wheel's).
+    const double used = res.wheel_noise.smoothing_mm;
+    const bool automatic = o.smoothing_check_mm < 0 && o.smoothing_mm < 0 &&
+                           (res.wheel_noise.smoothing_mm > 0 || res.rail_noise.smoothing_mm > 0);
+    other_smoothing =
+        o.smoothing_check_mm >= 0 ? o.smoothing_check_mm : (used > 0 ? 2 * used : 1.0);
+    const double other_rail = automatic ? 2 * res.rail_noise.smoothing_mm : other_smoothing;
+    if (other_smoothing > 0 && (other_smoothing != used || automatic))
+      smoothing =
+          std::async(std::launch::async,
+                     [&res, &o, other_smoothing, other_rail]() -> std::optional<SmoothingLevel> {
+                       try {
+                         const Track t2 = place(res, o, other_smoothing, other_rail);
+                         return smoothing_level(t2, find_centred_contact(t2), other_smoothing);
+                       } catch (const InputError&) {
+                         return std::nullopt;
+                       }
+                     });
   }
   res.linear =
       linear_kinematics(res.contact.rolling_radius, res.contact.semi_gauge, res.contact.conicity,
@@ -231,6 +259,32 @@ Result compute(const Options& o,
   }
   report("nonlinear orbits (CVODE)", amplitudes.size(), amplitudes.size());
   timed("nonlinear orbits (CVODE)");
+  // A measured profile interpolated without smoothing: the noise makes many tiny contact jumps
+  // between its bumps; an orbit whose events missed some of them has a closure that cannot be
+  // trusted. Such orbits are marked not ok, and the smoothing suggested.
+  const bool rough =
+      !res.local && ((res.wheel_noise.measured && res.wheel_noise.smoothing_mm <= 0) ||
+                     (res.rail_noise.measured && res.rail_noise.smoothing_mm <= 0));
+  if (rough) {
+    int marked = 0;
+    for (auto& b : res.backbone)
+      if (b.orbit.ok && b.orbit.missed_jumps > 0) {
+        b.orbit.ok = false;
+        b.orbit.message = fmt::format(
+            "the profile is too rough for exact kinematics: {} contact jump(s) between the bumps "
+            "of the noise were missed (closure {:.1e}); smooth the profile",
+            b.orbit.missed_jumps, b.orbit.closure_error);
+        ++marked;
+      }
+    res.warnings.push_back(fmt::format(
+        "a measured profile (noise sigma {:.2f} um wheel, {:.2f} um rail) is interpolated without "
+        "smoothing: its noise makes tiny contact jumps and noise-driven curvature{}; leave "
+        "--smoothing out for the default smoothing (the discrepancy principle)",
+        res.wheel_noise.sigma_mm * 1e3, res.rail_noise.sigma_mm * 1e3,
+        marked
+            ? fmt::format(" ({} orbit(s) missed some of the jumps and are marked not ok)", marked)
+            : ""));
+  }
   res.functions = functions.get();
   if (res.local) {
     res.conicity = conicity_table(rigid_delta_r(res.functions));
@@ -241,7 +295,8 @@ Result compute(const Options& o,
       std::optional<SmoothingLevel> other = smoothing.get();
       if (other)
         res.smoothing = SmoothingCheck{
-            smoothing_level(res.contact, o.smoothing_mm, res.conicity[2].nonlinear), *other};
+            smoothing_level(res.contact, res.wheel_noise.smoothing_mm, res.conicity[2].nonlinear),
+            *other};
       else
         res.warnings.push_back(fmt::format(
             "the smoothing check at {:g} mm failed: the digits' sensitivity to smoothing is "

@@ -31,7 +31,9 @@ struct Options {
   double inclination = 40.0;  // 40 means 1:40; 0: the rail file is already inclined
   double flange_back_mm = 1360.0;
   double radius_mm = 460.0;
-  double smoothing_mm = 0.0;
+  // Filter wavelength [mm] for both profiles; < 0 (the default): per profile, 0 for a generated
+  // profile, the discrepancy principle for a measured one (profile/smoothing_criterion.hpp).
+  double smoothing_mm = -1.0;
   double smoothing_check_mm = -1.0;  // second smoothing level; < 0: automatic; 0: off
   std::vector<double> amplitudes_mm = {0.5, 1, 2, 3, 4, 5, 6};  // lateral backbone amplitudes
   std::vector<double> yaw_amplitudes_rad;                       // yaw backbone amplitudes
@@ -64,6 +66,14 @@ struct SmoothingCheck {
   SmoothingLevel used, other;
 };
 
+// The noise level of a profile as read, and the smoothing applied to it.
+struct ProfileNoise {
+  double sigma_mm = 0.0;      // estimated from the points (profile/noise.hpp)
+  bool measured = false;      // sigma above the generated level (about 1e-6 mm)
+  double smoothing_mm = 0.0;  // filter wavelength used; 0: interpolated
+  bool automatic = false;     // chosen by the discrepancy principle (no --smoothing given)
+};
+
 struct Result {
   bool local = false;
   // Different left and right profiles: only the EN 15302 part (Δr with independent wheels,
@@ -75,6 +85,7 @@ struct Result {
   LocalSpecification local_spec;
   std::optional<Track> track;               // real profiles only
   ProfilePoints wheel_points, rail_points;  // as read (real profiles only)
+  ProfileNoise wheel_noise, rail_noise;     // real profiles only
   CentredContact contact;                   // for --local: r, d, h and the given c-coefficients
   ContactGeometry geometry;
   LinearKinematics linear;

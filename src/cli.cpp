@@ -14,6 +14,7 @@
 
 #include "analysis.hpp"
 #include "output_folder.hpp"
+#include "perturb.hpp"
 #include "report.hpp"
 
 #ifndef WHEELSET_VERSION
@@ -58,6 +59,7 @@ int input_error(const std::string& what) {
 }  // namespace
 
 int run_cli(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "perturb") return run_perturb(argc - 1, argv + 1);
   Options o;
   CLI::App app{
       "wheelset-kin: exact nonlinear kinematics of a railway wheelset on straight track.\n"
@@ -127,8 +129,9 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(100.0, 1500.0));
   app.add_option("--smoothing", o.smoothing_mm,
-                 "profile smoothing: filter wavelength [mm] (0: interpolate the points)")
-      ->capture_default_str()
+                 "profile smoothing: filter wavelength [mm] for both profiles (0: interpolate "
+                 "the points; default: off for generated profiles, for measured ones the "
+                 "wavelength at which the change the smoothing makes matches the noise level)")
       ->check(CLI::Range(0.0, 50.0));
   app.add_option("--smoothing-check", o.smoothing_check_mm,
                  "second smoothing level [mm] whose effect on c2..c4, alpha and the 3 mm "

@@ -37,6 +37,35 @@ int shared_digits(double a, double b) {
   return std::clamp(static_cast<int>(std::floor(-std::log10(rel))), 0, 16);
 }
 
+// The noise level of each profile and the smoothing it got.
+void print_profile_noise(const Result& res) {
+  auto line = [](const char* name, const ProfileNoise& n) {
+    fmt::print("{}  noise {}; smoothing {}\n", name,
+               n.measured ? fmt::format("sigma {:.2f} um (measured)", n.sigma_mm * 1e3)
+                          : std::string("none (generated or analytic profile)"),
+               n.smoothing_mm > 0
+                   ? fmt::format("{:.3g} mm{}", n.smoothing_mm,
+                                 n.automatic ? " (default: discrepancy principle)" : "")
+                   : std::string("off (the points interpolated)"));
+  };
+  line("wheel", res.wheel_noise);
+  line("rail ", res.rail_noise);
+  fmt::print("\n");
+}
+
+// JSON of the noise level and smoothing of each profile.
+nlohmann::json profile_noise_json(const Result& res) {
+  auto one = [](const ProfileNoise& n) {
+    return nlohmann::json{
+        {"noise_sigma_mm", n.sigma_mm},
+        {"measured", n.measured},
+        {"smoothing_mm", n.smoothing_mm},
+        {"smoothing_rule",
+         n.automatic ? "discrepancy principle" : (n.smoothing_mm > 0 ? "--smoothing" : "off")}};
+  };
+  return {{"wheel", one(res.wheel_noise)}, {"rail", one(res.rail_noise)}};
+}
+
 void print_setup(const Options& o, const Result& res) {
   if (res.local) {
     fmt::print("local profiles (the paper's setting, --local \"{}\")\n", res.local_spec.text);
@@ -61,8 +90,8 @@ void print_setup(const Options& o, const Result& res) {
       s.gauge * 1e3, s.gauge_measuring_depth * 1e3,
       o.inclination > 0 ? fmt::format("1:{:g}", o.inclination)
                         : std::string("none (pre-inclined rail)"),
-      s.flange_back * 1e3, s.nominal_radius * 1e3,
-      o.smoothing_mm > 0 ? fmt::format(", smoothing {:g} mm", o.smoothing_mm) : "");
+      s.flange_back * 1e3, s.nominal_radius * 1e3, "");
+  print_profile_noise(res);
 }
 
 void print_centred_contact(const CentredContact& c, const Track* track, const char* heading) {
@@ -376,8 +405,10 @@ nlohmann::json to_json(const Options& o, const Result& res) {
                   {"rail_inclination", s.rail_inclination},
                   {"flange_back_mm", s.flange_back * 1e3},
                   {"nominal_radius_mm", s.nominal_radius * 1e3},
-                  {"smoothing_wavelength_mm", o.smoothing_mm},
+                  {"smoothing_wavelength_mm",
+                   o.smoothing_mm >= 0 ? o.smoothing_mm : res.wheel_noise.smoothing_mm},
                   {"rtol", res.rtol}};
+    j["profiles"] = profile_noise_json(res);
   }
   j["nominal"] = nominal_json(c);
   if (res.asymmetric) {

@@ -550,4 +550,54 @@ TEST(Cli, PreInclinedRailInclinedAgainWarns) {
   EXPECT_FALSE(warned(once)) << once["warnings"];
 }
 
+// Measured profiles (README, "Measured profiles"): `perturb` writes S1002 and UIC60 as an
+// instrument with σ = 5 µm at 0.2 mm records them (the injected, known level); the run
+// recognises them as measured, recovers σ within 15 % (profile/noise.hpp's tolerance on this
+// pair) and smooths them by default; the bundled generated files are left alone; unsmoothed,
+// the run says the profiles are too rough and reports no orbit with missed jumps as ok.
+TEST(Cli, PerturbedProfilesAreMeasuredAndSmoothedByDefault) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("wheelset_cli_perturb_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string wheel = (dir / "wheel.csv").string(), rail = (dir / "rail.csv").string();
+  ASSERT_EQ(run_cli("perturb --profile " + kProfiles + "/S1002.csv --out " + wheel +
+                    " --sigma-um 5 --step-mm 0.2 --seed 3")
+                .exit_code,
+            0);
+  ASSERT_EQ(run_cli("perturb --rail " + kProfiles + "/UIC60.csv --out " + rail +
+                    " --sigma-um 5 --step-mm 0.2 --seed 4")
+                .exit_code,
+            0);
+  const std::string pair = "--profile " + wheel + " --rail " + rail;
+  const auto j = run_json(pair + " --amplitudes 3");
+  ASSERT_FALSE(j.is_null());
+  for (const char* side : {"wheel", "rail"}) {
+    const auto& p = j["profiles"][side];
+    EXPECT_TRUE(p["measured"].get<bool>()) << side;
+    EXPECT_NEAR(p["noise_sigma_mm"].get<double>() / 5e-3, 1.0, 0.15) << side;
+    EXPECT_EQ(p["smoothing_rule"].get<std::string>(), "discrepancy principle") << side;
+    EXPECT_GT(p["smoothing_mm"].get<double>(), 1.0) << side;
+  }
+  const auto off = run_json(pair + " --amplitudes 3 --smoothing 0");
+  ASSERT_FALSE(off.is_null());
+  bool warned = false;
+  for (const auto& w : off["warnings"])
+    if (w.get<std::string>().find("without smoothing") != std::string::npos) warned = true;
+  EXPECT_TRUE(warned) << off["warnings"];
+  for (const auto& b : off["backbone"]) {
+    if (b["ok"].get<bool>()) {
+      EXPECT_EQ(b["missed_jumps"].get<int>(), 0) << b;
+    }
+  }
+  EXPECT_EQ(off["profiles"]["wheel"]["smoothing_mm"].get<double>(), 0.0);
+  std::filesystem::remove_all(dir);
+
+  const auto generated = run_json(kBundled + " --amplitudes 1");
+  ASSERT_FALSE(generated.is_null());
+  for (const char* side : {"wheel", "rail"}) {
+    EXPECT_FALSE(generated["profiles"][side]["measured"].get<bool>()) << side;
+    EXPECT_EQ(generated["profiles"][side]["smoothing_mm"].get<double>(), 0.0) << side;
+  }
+}
+
 }  // namespace

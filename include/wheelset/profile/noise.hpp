@@ -21,9 +21,11 @@
 
 namespace wheelset {
 
-// Below this noise level [m] a profile is treated as generated or analytic (written to many
-// digits from formulas): about 1e-6 mm. Measured profiles (MiniProf, laser) have micrometres.
-constexpr double kGeneratedNoiseLevel = 1e-9;
+// Below this noise level [m] a profile is treated as generated or analytic (written from
+// formulas to 1e-5 mm or finer): 1e-5 mm. The bundled CSV files have about 1e-9 mm, the
+// Manchester benchmark's SIMPACK files 3e-6 mm; measured profiles (MiniProf, laser) have
+// micrometres.
+constexpr double kGeneratedNoiseLevel = 1e-8;
 
 struct NoiseEstimate {
   double sigma = 0.0;            // [m] estimated standard deviation of the vertical noise
