@@ -4,8 +4,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <future>
 #include <iostream>
+#include <sstream>
 
 #include "wheelset/io/any.hpp"
 #include "wheelset/io/write.hpp"
@@ -121,6 +123,34 @@ SmoothingLevel smoothing_level(const Track& track, const CentredContact& c, doub
 
 }  // namespace
 
+std::vector<std::pair<double, double>> read_poses(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError("--poses: cannot open " + file);
+  std::vector<std::pair<double, double>> poses;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    for (char& c : line)
+      if (c == ',' || c == ';' || c == '\t' || c == '\r') c = ' ';
+    std::istringstream fields(line);
+    double y = 0.0, yaw = 0.0;
+    std::string rest;
+    if (!(fields >> y)) {
+      if (line.find_first_not_of(' ') == std::string::npos) continue;  // blank
+      throw InputError(fmt::format("--poses: {}:{}: expected y_mm, yaw_mrad", file, number));
+    }
+    if (!(fields >> yaw) || (fields >> rest))
+      throw InputError(
+          fmt::format("--poses: {}:{}: expected two numbers y_mm, yaw_mrad", file, number));
+    if (!std::isfinite(y) || !std::isfinite(yaw) || std::abs(y) > 30.0 || std::abs(yaw) > 200.0)
+      throw InputError(
+          fmt::format("--poses: {}:{}: |y| <= 30 mm and |yaw| <= 200 mrad expected", file, number));
+    poses.emplace_back(y * 1e-3, yaw * 1e-3);
+  }
+  if (poses.empty()) throw InputError("--poses " + file + ": no poses");
+  return poses;
+}
+
 std::vector<ConicityPoint> conicity_table(const DeltaRFunction& dr) {
   std::vector<ConicityPoint> out;
   for (const double a : kConicityAmplitudes) out.push_back(equivalent_conicity(dr, a));
@@ -145,6 +175,10 @@ Result compute(const Options& o,
   // with the smoothing check, and (on this thread) Taylor and the CVODE orbits. Progress is
   // reported from this thread only.
   std::future<ContactFunctionTable> functions;
+  res.yaw = YawLaw{o.yaw_mrad * 1e-3, o.yaw_per_mm_mrad};  // mrad/mm = rad/m
+  res.pose_gap = o.pose_gap_mm * 1e-3;
+  const std::vector<std::pair<double, double>> poses =
+      o.poses_file.empty() ? std::vector<std::pair<double, double>>{} : read_poses(o.poses_file);
   std::future<DeltaRTable> en15302;
   std::future<std::optional<SmoothingLevel>> smoothing;
   double other_smoothing = 0.0;
@@ -154,7 +188,7 @@ Result compute(const Options& o,
     res.geometry = local_geometry(res.local_spec);
     res.contact = local_contact(res.geometry);
     functions = std::async(std::launch::async, [&res] {
-      return ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep);
+      return ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep, res.yaw);
     });
     res.conicity_source = "rigid rolling wheelset dr (local profiles: no EN 15302 set-up)";
   } else {
@@ -189,7 +223,7 @@ Result compute(const Options& o,
     }
     timed("reading, placing, centred contact");
     functions = std::async(std::launch::async, [&res] {
-      return ContactFunctions(*res.track, res.contact).table(kTableHalfWidth, kTableStep);
+      return ContactFunctions(*res.track, res.contact).table(kTableHalfWidth, kTableStep, res.yaw);
     });
     en15302 = std::async(std::launch::async, [&res] {
       return independent_wheels_delta_r(*res.track, *res.track, kTableHalfWidth, 1e-4);
@@ -232,8 +266,26 @@ Result compute(const Options& o,
   report("nonlinear orbits (CVODE)", amplitudes.size(), amplitudes.size());
   timed("nonlinear orbits (CVODE)");
   res.functions = functions.get();
+  if (!poses.empty()) {
+    const ContactFunctions cf =
+        res.track ? ContactFunctions(*res.track, res.contact) : ContactFunctions(res.geometry);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      report("poses", i, poses.size());
+      PoseResult pose;
+      pose.lateral = poses[i].first;
+      pose.yaw = poses[i].second;
+      pose.point = cf.at_pose(pose.lateral, pose.yaw, 1e-4, &pose.jumps);
+      res.poses.push_back(std::move(pose));
+    }
+    report("poses", poses.size(), poses.size());
+    timed("poses");
+  }
   if (res.local) {
-    res.conicity = conicity_table(rigid_delta_r(res.functions));
+    // The conicity is a yaw-0 property: from a yaw-0 table when the table is yawed.
+    res.conicity = conicity_table(
+        rigid_delta_r(res.yaw.at_zero == 0.0 && res.yaw.per_metre == 0.0
+                          ? res.functions
+                          : ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep)));
   } else {
     res.en15302 = en15302.get();
     res.conicity = conicity_table(delta_r_function(res.en15302));

@@ -35,6 +35,12 @@ struct Options {
   double smoothing_check_mm = -1.0;  // second smoothing level; < 0: automatic; 0: off
   std::vector<double> amplitudes_mm = {0.5, 1, 2, 3, 4, 5, 6};  // lateral backbone amplitudes
   std::vector<double> yaw_amplitudes_rad;                       // yaw backbone amplitudes
+  // The contact-function table's yaw: psi(y) = yaw + yaw_per_mm * y (docs/conventions.md: the
+  // paper's sense, positive turns the leading end toward the left rail; y toward the right rail).
+  double yaw_mrad = 0.0;
+  double yaw_per_mm_mrad = 0.0;  // [mrad/mm]
+  std::string poses_file;        // --poses: y_mm, yaw_mrad per line
+  double pose_gap_mm = 0.5;      // competing contacts within this gap are reported per pose
   double rtol = 1e-10;
   std::string format = "text";
   bool quiet = false, verbose = false, no_plots = false;
@@ -64,6 +70,17 @@ struct SmoothingCheck {
   SmoothingLevel used, other;
 };
 
+// One pose of --poses: its full contact state, continued from the centred position at the
+// pose's yaw.
+struct PoseResult {
+  double lateral = 0.0, yaw = 0.0;  // as given [m], [rad]
+  ContactFunctionPoint point;
+  std::vector<ContactJump> jumps;  // passed on the way from y = 0 at this yaw
+};
+
+// Reads a pose list: "y_mm, yaw_mrad" per line (comma or blanks), '#' comments, blank lines.
+std::vector<std::pair<double, double>> read_poses(const std::string& file);
+
 struct Result {
   bool local = false;
   // Different left and right profiles: only the EN 15302 part (Δr with independent wheels,
@@ -78,7 +95,10 @@ struct Result {
   CentredContact contact;                   // for --local: r, d, h and the given c-coefficients
   ContactGeometry geometry;
   LinearKinematics linear;
-  ContactFunctionTable functions;  // rigid rolling wheelset, ±10 mm, 0.01 mm steps, yaw 0
+  ContactFunctionTable functions;  // rigid rolling wheelset, ±10 mm, 0.01 mm steps, at `yaw`
+  YawLaw yaw;                      // of the table (--yaw, --yaw-per-mm)
+  std::vector<PoseResult> poses;   // --poses
+  double pose_gap = 5e-4;          // [m] competing contacts reported below this gap
   DeltaRTable en15302;             // independent wheels (EN 15302 Δr), ±10 mm (real profiles)
   std::string conicity_source;     // which Δr the conicity table uses
   std::vector<ConicityPoint> conicity;  // amplitudes 1 … 7 mm

@@ -224,6 +224,79 @@ nlohmann::json backbone_json(const BackboneEntry& b) {
           {"jumps", jumps_on_orbit}};
 }
 
+namespace {
+
+// The table's yaw in words (sign: docs/conventions.md).
+std::string yaw_description(const YawLaw& yaw) {
+  if (yaw.at_zero == 0.0 && yaw.per_metre == 0.0) return "yaw 0";
+  if (yaw.per_metre == 0.0) return fmt::format("yaw {:+.4g} mrad", yaw.at_zero * 1e3);
+  return fmt::format("yaw {:+.4g} mrad {:+.4g} mrad/mm * y", yaw.at_zero * 1e3, yaw.per_metre);
+}
+
+// --poses: the full contact state of each pose.
+void print_poses(const Result& res) {
+  fmt::print(
+      "\nPoses (rigid wheelset on both rails; y > 0 toward the right rail, yaw > 0 turns the "
+      "leading end toward the left rail, roll > 0 lifts the left wheel; track frame: x forward, "
+      "y toward the right rail, z up from the centred contact)\n");
+  for (const auto& pose : res.poses) {
+    const auto& p = pose.point;
+    fmt::print(
+        "  y = {:+.4f} mm, yaw = {:+.4f} mrad: roll {:+.6f} mrad, wheelset height z {:+.5f} "
+        "mm, dr {:+.5f} mm\n",
+        pose.lateral * 1e3, pose.yaw * 1e3, p.roll * 1e3, p.vertical * 1e3, p.delta_r * 1e3);
+    for (int side = 0; side < 2; ++side) {
+      const auto k = static_cast<std::size_t>(side);
+      fmt::print(
+          "    {} wheel s {:+9.4f} mm | rail y {:+9.4f} z {:+8.4f} mm | track x {:+8.4f} y "
+          "{:+10.4f} z {:+8.4f} mm | lead {:+8.5f} mm | r {:9.4f} mm, angle {:8.4f} deg{}\n",
+          side == 0 ? "left " : "right", p.wheel_s[k] * 1e3, p.rail_y[k] * 1e3, p.rail_z[k] * 1e3,
+          p.track_x[k] * 1e3, p.track_y[k] * 1e3, p.track_z[k] * 1e3, p.lead[k] * 1e3,
+          p.rolling_radius[k] * 1e3, p.contact_angle[k] * kDegree, p.flange[k] ? " (flange)" : "");
+      if (p.competing_gap[k] <= res.pose_gap)
+        fmt::print("          competing contact at wheel s {:+9.4f} mm, {:.4f} mm from touching\n",
+                   p.competing_s[k] * 1e3, p.competing_gap[k] * 1e3);
+    }
+    for (const auto& j : pose.jumps)
+      fmt::print("    (passed a jump at y = {:+.4f} mm, {} wheel)\n", j.lateral * 1e3,
+                 j.side == 0 ? "left" : "right");
+  }
+}
+
+nlohmann::json pose_json(const Result& res, const PoseResult& pose) {
+  const auto& p = pose.point;
+  nlohmann::json j = {{"y_mm", pose.lateral * 1e3},
+                      {"yaw_mrad", pose.yaw * 1e3},
+                      {"roll_rad", p.roll},
+                      {"z_mm", p.vertical * 1e3},
+                      {"delta_r_mm", p.delta_r * 1e3}};
+  for (int side = 0; side < 2; ++side) {
+    const auto k = static_cast<std::size_t>(side);
+    nlohmann::json w = {{"wheel_s_mm", p.wheel_s[k] * 1e3},
+                        {"rail_y_mm", p.rail_y[k] * 1e3},
+                        {"rail_z_mm", p.rail_z[k] * 1e3},
+                        {"track_x_mm", p.track_x[k] * 1e3},
+                        {"track_y_mm", p.track_y[k] * 1e3},
+                        {"track_z_mm", p.track_z[k] * 1e3},
+                        {"contact_lead_mm", p.lead[k] * 1e3},
+                        {"rolling_radius_mm", p.rolling_radius[k] * 1e3},
+                        {"contact_angle_rad", p.contact_angle[k]},
+                        {"flange", p.flange[k]},
+                        {"competing", nullptr}};
+    if (p.competing_gap[k] <= res.pose_gap)
+      w["competing"] = {{"wheel_s_mm", p.competing_s[k] * 1e3},
+                        {"gap_mm", p.competing_gap[k] * 1e3}};
+    j[side == 0 ? "left" : "right"] = w;
+  }
+  nlohmann::json jumps = nlohmann::json::array();
+  for (const auto& jp : pose.jumps)
+    jumps.push_back({{"y_mm", jp.lateral * 1e3}, {"side", jp.side == 0 ? "left" : "right"}});
+  j["jumps_passed"] = jumps;
+  return j;
+}
+
+}  // namespace
+
 void print_text(const Options& o, const Result& res) {
   const auto& c = res.contact;
   fmt::print("wheelset-kin {} — exact kinematics of a wheelset on straight track\n\n",
@@ -278,8 +351,9 @@ void print_text(const Options& o, const Result& res) {
 
   const auto& t = res.functions;
   fmt::print(
-      "\nContact functions (rigid wheelset rolling on both rails, yaw 0; y > 0 toward the "
-      "right rail)\n");
+      "\nContact functions (rigid wheelset rolling on both rails, {}; y > 0 toward the "
+      "right rail)\n",
+      yaw_description(res.yaw));
   if (t.jumps.empty()) fmt::print("  no contact jumps within +-{:.0f} mm\n", kTableHalfWidth * 1e3);
   for (const auto& j : t.jumps)
     if (j.lateral > 0)
@@ -315,6 +389,8 @@ void print_text(const Options& o, const Result& res) {
     fmt::print(
         "  (dr with the wheelset rolling; EN 15302 dr with each wheel lowered onto its rail, "
         "no roll)\n");
+
+  if (!res.poses.empty()) print_poses(res);
 
   fmt::print("\nNonlinear kinematic oscillation (CVODE, rtol {:.0e}, through the contact jumps)\n",
              res.rtol);
@@ -425,7 +501,11 @@ nlohmann::json to_json(const Options& o, const Result& res) {
   for (std::size_t i = 0; i < res.functions.points.size(); i += 10) {  // every 0.1 mm
     const auto& p = res.functions.points[i];
     table.push_back({{"y_mm", p.lateral * 1e3},
+                     {"yaw_rad", p.yaw},
                      {"roll_rad", p.roll},
+                     {"z_mm", p.vertical * 1e3},
+                     {"contact_lead_left_mm", p.lead[0] * 1e3},
+                     {"contact_lead_right_mm", p.lead[1] * 1e3},
                      {"delta_r_mm", p.delta_r * 1e3},
                      {"r_left_mm", p.rolling_radius[0] * 1e3},
                      {"r_right_mm", p.rolling_radius[1] * 1e3},
@@ -439,6 +519,11 @@ nlohmann::json to_json(const Options& o, const Result& res) {
                      {"flange_right", p.flange[1]}});
   }
   j["contact_functions"] = table;
+  j["contact_functions_yaw"] = {{"yaw_mrad", res.yaw.at_zero * 1e3},
+                                {"yaw_per_mm_mrad", res.yaw.per_metre}};
+  nlohmann::json poses = nlohmann::json::array();
+  for (const auto& pose : res.poses) poses.push_back(pose_json(res, pose));
+  j["poses"] = poses;
   if (res.local)
     j["contact_functions_positions"] =
         "local profiles: wheel_s_* is chi and rail_y_* is gamma, from the centred contact";

@@ -286,6 +286,64 @@ TEST(CliLocal, ConeOnKnifeEdgeGivesKlingel) {
   }
 }
 
+// --yaw, --yaw-per-mm and --poses on a cone (h) on knife-edge rails, whose contact lead is known
+// in closed form: the edge is a line along the track, so the wheel normal at the contact is
+// orthogonal to it, sin δ = −σ h tan ψ, and the lead −ρ sin δ cos ψ is σ h ρ sin ψ (σ = +1 left,
+// −1 right; ρ the rolling radius). In the track frame the contact is at x = lead − σ (d + χ) sin ψ
+// and on the edge, y = ∓d. ψ > 0 turns the leading end toward the left rail.
+TEST_F(CliInputErrors, YawedTableAndPosesOnAConeOnKnifeEdges) {
+  const double r = 0.46, d = 0.75, h = 0.05;
+  const std::string poses = write("poses.txt", "# y_mm, yaw_mrad\n0, 5\n1.5 -3\n\n-2, 0\n");
+  const auto j = run_json(
+      "--local \"r=0.46,d=0.75,h=0.05,rail=knife\" --amplitudes 1 --yaw 4 "
+      "--yaw-per-mm -2.4 --poses " +
+      poses);
+  ASSERT_FALSE(j.is_null());
+  ASSERT_FALSE(j["contact_functions"].empty());
+  for (const auto& row : j["contact_functions"]) {
+    const double y = row["y_mm"].get<double>() * 1e-3;
+    const double psi = 4e-3 - 2.4 * y;
+    EXPECT_NEAR(row["yaw_rad"].get<double>(), psi, 1e-12);
+    EXPECT_TRUE(row.contains("z_mm"));
+    EXPECT_NEAR(row["contact_lead_left_mm"].get<double>(),
+                h * row["r_left_mm"].get<double>() * std::sin(psi), 1e-9);
+    EXPECT_NEAR(row["contact_lead_right_mm"].get<double>(),
+                -h * row["r_right_mm"].get<double>() * std::sin(psi), 1e-9);
+  }
+  // The conicity is the yaw-0 one: h / (1 − r h/d) (the rolling wheelset's Δr).
+  EXPECT_NEAR(j["conicity"][0]["en15302_nonlinear"].get<double>(), h / (1 - r * h / d), 1e-4 * h);
+  ASSERT_EQ(j["poses"].size(), 3u);
+  const double expected[3][2] = {{0.0, 5e-3}, {1.5e-3, -3e-3}, {-2e-3, 0.0}};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& p = j["poses"][i];
+    EXPECT_NEAR(p["y_mm"].get<double>() * 1e-3, expected[i][0], 1e-15);
+    const double psi = expected[i][1];
+    EXPECT_NEAR(p["yaw_mrad"].get<double>() * 1e-3, psi, 1e-15);
+    for (const char* side : {"left", "right"}) {
+      const double sigma = std::string(side) == "left" ? 1.0 : -1.0;
+      const auto& w = p[side];
+      const double rho = w["rolling_radius_mm"].get<double>() * 1e-3;
+      const double chi = w["wheel_s_mm"].get<double>() * 1e-3;  // local: χ
+      EXPECT_NEAR(rho, r - h * chi, 1e-12);
+      EXPECT_NEAR(w["contact_lead_mm"].get<double>() * 1e-3, sigma * h * rho * std::sin(psi),
+                  1e-12);
+      EXPECT_NEAR(w["track_x_mm"].get<double>() * 1e-3,
+                  sigma * h * rho * std::sin(psi) - sigma * (d + chi) * std::sin(psi), 1e-12);
+      EXPECT_NEAR(w["track_y_mm"].get<double>() * 1e-3, -sigma * d, 5e-7);
+      EXPECT_TRUE(w["competing"].is_null());  // a cone has no second contact
+    }
+  }
+  // Δr at y = −2 mm, yaw 0: the rolling wheelset's 2 y h/(1 − r h/d).
+  EXPECT_NEAR(j["poses"][2]["delta_r_mm"].get<double>() * 1e-3, 2 * -2e-3 * h / (1 - r * h / d),
+              1e-6 * 4e-3 * h);
+  // A malformed pose list names the file and line.
+  const std::string bad = write("bad_poses.txt", "0, 1\n2, x\n");
+  const CliRun e =
+      run_cli("--local \"r=0.46,d=0.75,h=0.05,rail=knife\" --amplitudes 1 --poses " + bad);
+  EXPECT_EQ(e.exit_code, 1);
+  EXPECT_NE(e.err.find("bad_poses.txt:2"), std::string::npos) << e.err;
+}
+
 TEST(CliLocal, ConeOnCrownMatchesTheReferenceFrequency) {
   const auto j = run_json("--local \"r=0.46,d=0.75,h=0.05,rr=-0.3\" --yaw-amplitudes 0.0001");
   ASSERT_FALSE(j.is_null());

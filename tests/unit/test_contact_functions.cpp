@@ -244,4 +244,91 @@ TEST(ContactFunctionsFold, JumpHoppedByNewtonBetweenTablePointsIsReported) {
 
 }  // namespace
 
+namespace {
+
+// A cone c_w = h χ on a knife-edge rail under yaw ψ. The edge is a line along e1, so the wheel
+// normal at the contact is orthogonal to e1 (eq. 4, first row, which R1(ϑ) leaves unchanged):
+// σ sin δ cos ψ + sin ψ c_w' = 0, i.e. sin δ = −σ h tan ψ exactly. The contact lead
+// −(r − c_w) sin δ cos ψ is then σ h ρ sin ψ with ρ the rolling radius at the contact, and in the
+// track frame x = lead − σ (d + χ) sin ψ (R3(ψ) of the point [a sin δ, σ(d + χ), a cos δ]): the
+// left wheel (σ = +1) moves back by d sin ψ when the leading end turns toward the left rail.
+// Checked at a constant yaw and under a yaw proportional to the shift (each point at its own ψ).
+TEST(ContactFunctionsLocal, ConeOnKnifeEdgeLeadUnderYawInClosedForm) {
+  const double r = 0.46, d = 0.75, h = 0.05;
+  const ContactGeometry g = ContactGeometry::local(
+      r, d, ProfileCurve(Line{0.0, h}, -0.05, 0.05, "cone"),
+      ProfileCurve(CircularArc::through_origin(h, -1e-6), -4e-7, 4e-7, "knife"));
+  const ContactFunctions functions(g);
+  const double psi0 = 4e-3, per_metre = -2.4;  // 4 mrad, −2.4 mrad per mm
+  for (const YawLaw law : {YawLaw{psi0, 0.0}, YawLaw{psi0, per_metre}}) {
+    const ContactFunctionTable t = functions.table(2e-3, 1e-4, law);
+    ASSERT_TRUE(t.stopped.empty()) << t.stopped;
+    EXPECT_TRUE(t.jumps.empty());
+    ASSERT_EQ(t.points.size(), 41u);
+    for (const auto& p : t.points) {
+      const double psi = psi0 + law.per_metre * p.lateral;
+      EXPECT_NEAR(p.yaw, psi, 1e-15) << p.lateral;
+      for (int side = 0; side < 2; ++side) {
+        const auto k = static_cast<std::size_t>(side);
+        const double sigma = side == 0 ? 1.0 : -1.0;
+        const double rho = r - h * p.wheel_s[k];  // local: wheel_s is χ
+        const double lead = sigma * h * rho * std::sin(psi);
+        EXPECT_NEAR(p.lead[k], lead, 1e-12) << p.lateral << " side " << side;
+        EXPECT_NEAR(p.track_x[k], lead - sigma * (d + p.wheel_s[k]) * std::sin(psi), 1e-12);
+        EXPECT_NEAR(p.rolling_radius[k], rho, 1e-12);
+        // On the edge: y = ∓d (left at −d), at the edge's height.
+        EXPECT_NEAR(p.track_y[k], -sigma * d, 5e-7);
+        EXPECT_NEAR(p.track_z[k], 0.0, 5e-8);
+      }
+    }
+  }
+  // A constant yaw through the YawLaw gives the table of the constant-yaw call bit for bit.
+  const ContactFunctionTable a = functions.table(2e-3, 1e-4, psi0);
+  const ContactFunctionTable b = functions.table(2e-3, 1e-4, YawLaw{psi0, 0.0});
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_EQ(a.points[i].roll, b.points[i].roll);
+    EXPECT_EQ(a.points[i].lead[0], b.points[i].lead[0]);
+  }
+  // One pose, continued from the centre: the table's point at the same y and ψ.
+  const ContactFunctionPoint pose = functions.at_pose(1.5e-3, psi0);
+  EXPECT_NEAR(pose.lead[0], h * (r - h * pose.wheel_s[0]) * std::sin(psi0), 1e-12);
+  EXPECT_NEAR(pose.roll, a.points[35].roll, 1e-12);
+}
+
+// S1002/UIC60 at 1:40 under the Manchester yaw law: no state of the table penetrates,
+// and each jump is where an independent 1 µm scan of the whole wheel (at the jump's own yaw)
+// finds the competing contact touching: no penetration 2 µm before, a penetration 2 µm after.
+TEST(ContactFunctions, S1002UnderYawPerMmJumpsWhereTwoContactsTouch) {
+  const Pair pair = s1002_uic60(40.0);
+  const ContactFunctions functions(pair.track, pair.centred);
+  const YawLaw law{0.0, -2.4};
+  const ContactFunctionTable t = functions.table(0.008, 1e-5, law);
+  ASSERT_TRUE(t.stopped.empty()) << t.stopped;
+  for (const auto& p : t.points) {
+    EXPECT_GT(std::min(p.competing_gap[0], p.competing_gap[1]), -1e-10) << p.lateral;
+    EXPECT_NEAR(p.yaw, -2.4 * p.lateral, 1e-15);
+  }
+  ASSERT_FALSE(t.jumps.empty());
+  const auto& g = functions.solver().geometry();
+  int checked = 0;
+  for (const auto& j : t.jumps) {
+    const auto before = std::find_if(t.points.rbegin(), t.points.rend(),
+                                     [&](const auto& p) { return p.lateral < j.lateral; });
+    if (j.lateral < 0 || before == t.points.rend()) continue;
+    const double ya = j.lateral - 2e-6, yb = j.lateral + 2e-6;
+    const ContactState a = functions.solver().solve_at_lateral(-ya, law.at(ya), before->state);
+    ASSERT_TRUE(a.ok());
+    const ContactState b = functions.solver().solve_at_lateral(-yb, law.at(yb), a);
+    double where = 0;
+    EXPECT_GT(dense_min_gap(g, a, j.side, a.chi(j.side), where), -1e-12) << j.lateral;
+    if (!b.ok()) continue;  // a fold: the old branch ends
+    EXPECT_LT(dense_min_gap(g, b, j.side, b.chi(j.side), where), 0.0) << j.lateral;
+    ++checked;
+  }
+  std::printf("A-2.2 yaw law: %zu jumps, %d checked by the dense scan\n", t.jumps.size(), checked);
+}
+
+}  // namespace
+
 }  // namespace test_contact_functions

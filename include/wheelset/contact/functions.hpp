@@ -13,6 +13,8 @@
 // side, +e2), side 1 the right wheel.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -20,6 +22,7 @@
 #include "wheelset/contact/global_check.hpp"
 #include "wheelset/contact/jump.hpp"
 #include "wheelset/contact/solver.hpp"
+#include "wheelset/error.hpp"
 #include "wheelset/track/centred_contact.hpp"
 
 namespace wheelset {
@@ -33,10 +36,16 @@ struct ContactFunctionPoint {
   std::array<double, 2> contact_angle{};   // atan of the rail slope at the contact [rad]
   std::array<double, 2> wheel_s{};         // contact on the wheel, s from the taping line [m]
   std::array<double, 2> rail_y{};          // contact on the rail head, rail coordinates [m]
+  std::array<double, 2> rail_z{};          // height on the rail head, rail coordinates [m]
+  // The contact point in the track frame (conventions: docs/conventions.md): x along the track
+  // (forward, e1; the paper's ξ), y toward the RIGHT rail from the track centre line (as
+  // `lateral`; the left contact has y < 0), z up, from the height of the centred contact [m].
+  std::array<double, 2> track_x{}, track_y{}, track_z{};
   // Longitudinal contact lead: position of the contact along the track relative to the wheel's
   // vertical plane through the axle, −(r − c_w(χ)) sin δ cos ψ [m]; ≈ r tan(contact angle) ψ.
   std::array<double, 2> lead{};
   std::array<double, 2> competing_gap{};  // gap of the nearest competing contact [m]
+  std::array<double, 2> competing_s{};    // where it is on the wheel (as wheel_s) [m]
   std::array<bool, 2> flange{};           // contact angle above the flange threshold
   double delta_r = 0.0;                   // r_right − r_left [m]
   double residual = 0.0;                  // max |g_i| of the solve
@@ -47,6 +56,17 @@ struct ContactFunctionTable {
   std::vector<ContactFunctionPoint> points;  // sorted by lateral
   std::vector<ContactJump> jumps;            // sorted by lateral
   std::string stopped;                       // why the table ends before ±y_max ("" if complete)
+};
+
+// The yaw of a table as a function of the lateral position: ψ(y) = at_zero + per_metre · y, with
+// ψ in the paper's sense (about e3 up: positive turns the leading end toward the LEFT rail) and
+// y the practitioner lateral (toward the right rail). per_metre = 0 is a constant yaw. The
+// Manchester benchmark case A-2.2 (CONTACT's yaw +2.4 mrad per mm) is per_metre = −2.4 rad/m:
+// CONTACT's yaw is the negative of ours (docs/conventions.md).
+struct YawLaw {
+  double at_zero = 0.0;    // [rad]
+  double per_metre = 0.0;  // [rad/m]
+  double at(double lateral) const { return at_zero + per_metre * lateral; }
 };
 
 struct ContactFunctionOptions {
@@ -71,8 +91,13 @@ class ContactFunctions {
 
   // Table over lateral ∈ [−y_max, y_max] in steps of `step` at yaw ψ.
   ContactFunctionTable table(double y_max, double step, double yaw = 0.0) const {
+    return table(y_max, step, YawLaw{yaw, 0.0});
+  }
+  // The same with the yaw a function of the lateral position (every solve, the bisections of
+  // the jumps too, is at the yaw of its own lateral position).
+  ContactFunctionTable table(double y_max, double step, const YawLaw& yaw) const {
     ContactFunctionTable out;
-    const ContactState start = solver_.solve_at_lateral(0.0, yaw);
+    const ContactState start = solver_.solve_at_lateral(0.0, yaw.at(0.0));
     if (!start.ok())
       throw InputError("contact functions: no contact at the centred position (" +
                        std::string(to_string(start.status)) + ")");
@@ -96,6 +121,29 @@ class ContactFunctions {
     return out;
   }
 
+  // The contact state at one pose (lateral y, yaw ψ): continued from the centred position at
+  // the constant yaw ψ in steps of at most `step`, so that the contact is on the branch a
+  // rolling wheelset reaches (jumps on the way are handled as in table() and returned in
+  // `jumps` if given). Throws ComputationError if the contact cannot be continued.
+  ContactFunctionPoint at_pose(double lateral, double yaw, double step = 1e-4,
+                               std::vector<ContactJump>* jumps = nullptr) const {
+    ContactState state = solver_.solve_at_lateral(0.0, yaw);
+    if (!state.ok())
+      throw ComputationError("contact at y = 0, yaw " + std::to_string(yaw * 1e3) +
+                             " mrad: " + to_string(state.status));
+    std::vector<ContactJump> passed;
+    const int n = std::max(1, static_cast<int>(std::ceil(std::abs(lateral) / step)));
+    if (lateral != 0.0)
+      for (int k = 1; k <= n; ++k) {
+        std::string why;
+        if (!advance_adaptive(state, lateral * k / n, YawLaw{yaw, 0.0}, passed, why, 0))
+          throw ComputationError("contact at y = " + std::to_string(lateral * 1e3) + " mm, yaw " +
+                                 std::to_string(yaw * 1e3) + " mrad: " + why);
+      }
+    if (jumps != nullptr) *jumps = passed;
+    return point(state, lateral);
+  }
+
   // The table point of a solved state at practitioner lateral position `lateral`.
   ContactFunctionPoint point(const ContactState& s, double lateral) const {
     return point(s, lateral, competing_contacts(solver_.geometry(), s, options_.global));
@@ -115,10 +163,17 @@ class ContactFunctions {
       p.rolling_radius[k] = g.r - g.wheel[k].value(s.chi(side));
       p.contact_angle[k] = std::atan(g.rail[k].derivative(s.gamma(side), 1));
       p.wheel_s[k] = wheel_s(side, s.chi(side));
-      p.rail_y[k] = rail_y(side, s.gamma(side));
+      const auto rail = rail_yz(side, s.gamma(side));
+      p.rail_y[k] = rail[0];
+      p.rail_z[k] = rail[1];
+      const double sigma = side == 0 ? 1.0 : -1.0;
+      p.track_x[k] = s.xi(side);
+      p.track_y[k] = -sigma * (g.d + s.gamma(side));
+      p.track_z[k] = g.rail[k].value(s.gamma(side));
       p.lead[k] =
           -(g.r - g.wheel[k].value(s.chi(side))) * std::sin(s.delta(side)) * std::cos(s.yaw);
       p.competing_gap[k] = cc[k].gap;
+      p.competing_s[k] = cc[k].found ? wheel_s(side, cc[k].chi) : 0.0;
       p.flange[k] = p.contact_angle[k] > options_.flange_angle;
     }
     p.delta_r = p.rolling_radius[1] - p.rolling_radius[0];
@@ -129,16 +184,18 @@ class ContactFunctions {
   double wheel_s(int side, double chi) const {
     return solver_.geometry().wheel[static_cast<std::size_t>(side)].origin() + chi;
   }
-  double rail_y(int side, double gamma) const {
-    if (track_ == nullptr) return gamma;
-    const double q = solver_.geometry().rail[static_cast<std::size_t>(side)].origin() + gamma;
-    return track_->to_rail_coordinates(q, track_->rail().value(q))[0];
+  double rail_y(int side, double gamma) const { return rail_yz(side, gamma)[0]; }
+  std::array<double, 2> rail_yz(int side, double gamma) const {
+    const auto& rail = solver_.geometry().rail[static_cast<std::size_t>(side)];
+    if (track_ == nullptr) return {gamma, rail.value(gamma)};
+    const double q = rail.origin() + gamma;
+    return track_->to_rail_coordinates(q, track_->rail().value(q));
   }
 
   // advance() with step subdivision: where the contact moves fast across the profile (flange
   // root) a full step may be too long for Newton; halve it (from the last good state) up to
   // 10 times.
-  bool advance_adaptive(ContactState& state, double lateral, double yaw,
+  bool advance_adaptive(ContactState& state, double lateral, const YawLaw& yaw,
                         std::vector<ContactJump>& jumps, std::string& why, int depth) const {
     ContactState saved = state;
     const std::size_t jumps_before = jumps.size();
@@ -157,11 +214,11 @@ class ContactFunctions {
   // follows vanishes (Newton finds no solution past it); the contact then continues at the
   // competing point. Both are located by bisection to jump_resolution. False (with a reason) if
   // the contact cannot be continued.
-  bool advance(ContactState& state, double lateral, double yaw, std::vector<ContactJump>& jumps,
-               std::string& why) const {
+  bool advance(ContactState& state, double lateral, const YawLaw& yaw,
+               std::vector<ContactJump>& jumps, std::string& why) const {
     const auto& g = solver_.geometry();
     for (int round = 0; round < 4; ++round) {
-      const ContactState trial = solver_.solve_at_lateral(-lateral, yaw, state);
+      const ContactState trial = solver_.solve_at_lateral(-lateral, yaw.at(lateral), state);
       std::array<CompetingContact, 2> cc{};
       int side = -1;
       if (trial.ok()) {
@@ -201,7 +258,7 @@ class ContactFunctions {
       ContactState at_lo = state;
       while (std::abs(hi - lo) > options_.jump_resolution) {
         const double mid = 0.5 * (lo + hi);
-        const ContactState m = solver_.solve_at_lateral(-mid, yaw, at_lo);
+        const ContactState m = solver_.solve_at_lateral(-mid, yaw.at(mid), at_lo);
         const bool past = !m.ok() || competing_contacts(g, m, options_.global)[k].gap < 0;
         (past ? hi : lo) = mid;
         if (!past) at_lo = m;
@@ -211,11 +268,13 @@ class ContactFunctions {
       ContactState switched;
       if (target.found) {
         const ContactState guess = jump_guess(g, at_lo, side, target);
-        switched = solver_.solve_at_lateral(-hi, yaw, guess);
+        switched = solver_.solve_at_lateral(-hi, yaw.at(hi), guess);
         // Just past a fold the new branch can be hard to reach from the old pose: try a little
         // further along.
-        for (int extra = 1; !switched.ok() && extra <= 4; ++extra)
-          switched = solver_.solve_at_lateral(-(hi + (hi - lo) * 10 * extra), yaw, guess);
+        for (int extra = 1; !switched.ok() && extra <= 4; ++extra) {
+          const double further = hi + (hi - lo) * 10 * extra;
+          switched = solver_.solve_at_lateral(-further, yaw.at(further), guess);
+        }
       }
       if (!target.found || !switched.ok()) {
         why = "the contact jumps at y = " + std::to_string(0.5 * (lo + hi) * 1e3) +
@@ -256,8 +315,8 @@ class ContactFunctions {
   // the move is bisected to jump_resolution: if it stays above min_jump over that interval it
   // is a jump (reported; `state` is left at the new branch at `lateral`), else it was a steep
   // slide (false: the caller takes `trial`).
-  bool hopped_a_fold(ContactState& state, const ContactState& trial, double lateral, double yaw,
-                     std::vector<ContactJump>& jumps) const {
+  bool hopped_a_fold(ContactState& state, const ContactState& trial, double lateral,
+                     const YawLaw& yaw, std::vector<ContactJump>& jumps) const {
     int side = -1;
     for (int sd = 0; sd < 2; ++sd)
       if (std::abs(trial.chi(sd) - state.chi(sd)) >= options_.min_jump) side = sd;
@@ -269,7 +328,7 @@ class ContactFunctions {
     const double resolution = std::min(options_.jump_resolution, 1e-10);
     while (std::abs(hi - lo) > resolution) {
       const double mid = 0.5 * (lo + hi);
-      const ContactState m = solver_.solve_at_lateral(-mid, yaw, at_lo);
+      const ContactState m = solver_.solve_at_lateral(-mid, yaw.at(mid), at_lo);
       if (m.ok() && std::abs(m.chi(side) - at_lo.chi(side)) < options_.min_jump) {
         lo = mid;
         at_lo = m;
