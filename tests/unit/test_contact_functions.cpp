@@ -296,9 +296,36 @@ TEST(ContactFunctionsLocal, ConeOnKnifeEdgeLeadUnderYawInClosedForm) {
   EXPECT_NEAR(pose.roll, a.points[35].roll, 1e-12);
 }
 
+// The smallest gap of a yawed state over the whole wheel: a 1 µm grid in χ, and at each χ the
+// minimum over the angular position δ on the wheel by golden section (under yaw the lowest point
+// of a wheel section is off the vertical plane through the axle: for the flange, by δ ≈
+// c_w' ψ, worth up to 0.1 mm of height, so the δ = 0 scan of dense_min_gap would miss it).
+double dense_min_gap_yawed(const ContactGeometry& g, const ContactState& s, int side,
+                           double exclude_chi) {
+  double best = INFINITY;
+  const auto& w = g.wheel[static_cast<std::size_t>(side)];
+  const double phi = (std::sqrt(5.0) - 1) / 2;
+  for (double chi = w.lower(); chi <= w.upper(); chi += 1e-6) {
+    if (std::abs(chi - exclude_chi) < 1e-3) continue;
+    double lo = -0.1, hi = 0.1;
+    double a = hi - phi * (hi - lo), b = lo + phi * (hi - lo);
+    double fa = wheel_rail_gap(g, s, side, chi, a), fb = wheel_rail_gap(g, s, side, chi, b);
+    for (int it = 0; it < 40; ++it) {
+      if (fa < fb) {
+        hi = b, b = a, fb = fa, a = hi - phi * (hi - lo), fa = wheel_rail_gap(g, s, side, chi, a);
+      } else {
+        lo = a, a = b, fa = fb, b = lo + phi * (hi - lo), fb = wheel_rail_gap(g, s, side, chi, b);
+      }
+    }
+    best = std::min(best, std::min(fa, fb));
+  }
+  return best;
+}
+
 // S1002/UIC60 at 1:40 under the Manchester yaw law: no state of the table penetrates,
-// and each jump is where an independent 1 µm scan of the whole wheel (at the jump's own yaw)
-// finds the competing contact touching: no penetration 2 µm before, a penetration 2 µm after.
+// and each jump is where an independent 1 µm scan of the whole wheel (at the jump's own yaw,
+// minimised over δ) finds the competing contact touching: no penetration 2 µm before, a
+// penetration 2 µm after.
 TEST(ContactFunctions, S1002UnderYawPerMmJumpsWhereTwoContactsTouch) {
   const Pair pair = s1002_uic60(40.0);
   const ContactFunctions functions(pair.track, pair.centred);
@@ -320,10 +347,9 @@ TEST(ContactFunctions, S1002UnderYawPerMmJumpsWhereTwoContactsTouch) {
     const ContactState a = functions.solver().solve_at_lateral(-ya, law.at(ya), before->state);
     ASSERT_TRUE(a.ok());
     const ContactState b = functions.solver().solve_at_lateral(-yb, law.at(yb), a);
-    double where = 0;
-    EXPECT_GT(dense_min_gap(g, a, j.side, a.chi(j.side), where), -1e-12) << j.lateral;
+    EXPECT_GT(dense_min_gap_yawed(g, a, j.side, a.chi(j.side)), -1e-12) << j.lateral;
     if (!b.ok()) continue;  // a fold: the old branch ends
-    EXPECT_LT(dense_min_gap(g, b, j.side, b.chi(j.side), where), 0.0) << j.lateral;
+    EXPECT_LT(dense_min_gap_yawed(g, b, j.side, b.chi(j.side)), 0.0) << j.lateral;
     ++checked;
   }
   std::printf("A-2.2 yaw law: %zu jumps, %d checked by the dense scan\n", t.jumps.size(), checked);
