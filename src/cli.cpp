@@ -146,21 +146,31 @@ int run_cli(int argc, char** argv) {
                      "measure; alone unless --amplitudes is given too)")
           ->delimiter(',')
           ->check(CLI::Range(1e-6, 0.2));
-  app.add_option("--yaw", o.yaw_mrad,
-                 "constant yaw of the contact-function table [mrad] (positive turns the leading "
-                 "end toward the LEFT rail; CONTACT's yaw is the negative: docs/conventions.md)")
-      ->check(CLI::Range(-100.0, 100.0));
-  app.add_option("--yaw-per-mm", o.yaw_per_mm_mrad,
-                 "yaw proportional to the shift y [mrad per mm], added to --yaw (Manchester "
-                 "benchmark A-2.2: -2.4, CONTACT's +2.4)")
-      ->check(CLI::Range(-20.0, 20.0));
-  app.add_option("--poses", o.poses_file,
-                 "file of poses \"y_mm, yaw_mrad\" per line: the full contact state of each")
-      ->check(CLI::ExistingFile);
+  auto* table_yaw_option =
+      app.add_option(
+             "--yaw", o.yaw_mrad,
+             "constant yaw of the contact-function table [mrad] (positive turns the leading "
+             "end toward the LEFT rail; CONTACT's yaw is the negative: docs/conventions.md)")
+          ->check(CLI::Range(-100.0, 100.0));
+  auto* yaw_per_mm_option =
+      app.add_option("--yaw-per-mm", o.yaw_per_mm_mrad,
+                     "yaw proportional to the shift y [mrad per mm], added to --yaw (Manchester "
+                     "benchmark A-2.2: -2.4, CONTACT's +2.4)")
+          ->check(CLI::Range(-20.0, 20.0));
+  auto* poses_option =
+      app.add_option("--poses", o.poses_file,
+                     "file of poses \"y_mm, yaw_mrad\" per line: the full contact state of each")
+          ->check(CLI::ExistingFile);
   app.add_option("--pose-gap", o.pose_gap_mm,
                  "with --poses: report competing contacts within this gap [mm]")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 10.0));
+  // The contact functions and poses are of the symmetric pair (the exact 3D kinematics).
+  for (auto* pose_option : {table_yaw_option, yaw_per_mm_option, poses_option}) {
+    pose_option->excludes(dr_option);
+    for (auto* right : {wheel_right_option, rail_right_option, radius_right_option})
+      pose_option->excludes(right);
+  }
   app.add_option("--rtol", o.rtol, "relative tolerance of the CVODE integration")
       ->capture_default_str()
       ->check(CLI::Range(1e-13, 1e-3));
