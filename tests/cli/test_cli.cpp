@@ -152,6 +152,9 @@ TEST(Cli, UsageErrorsExitWithTwo) {
   EXPECT_EQ(run_cli("--profile " + kProfiles + "/S1002.csv").exit_code, 2);  // --rail missing
   EXPECT_EQ(run_cli(kBundled + " --format xml").exit_code, 2);
   EXPECT_EQ(run_cli(kBundled + " --gauge 1.435").exit_code, 2);  // metres instead of mm
+  // The yawed table and the poses are of the symmetric pair.
+  EXPECT_EQ(run_cli(kBundled + " --rail-right " + kProfiles + "/UIC60.csv --yaw 1").exit_code, 2);
+  EXPECT_EQ(run_cli(kBundled + " --yaw 500").exit_code, 2);  // beyond ±100 mrad
 }
 
 class CliInputErrors : public ::testing::Test {
