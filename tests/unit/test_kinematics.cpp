@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "wheelset/contact/refine.hpp"
 #include "wheelset/io/csv.hpp"
 
 // One namespace per file: the folder is compiled as one unity translation unit.
