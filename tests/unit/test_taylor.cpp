@@ -19,6 +19,7 @@
 #include <string>
 
 #include "wheelset/io/csv.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 // One namespace per file: the folder is compiled as one unity translation unit.
 namespace test_taylor {
