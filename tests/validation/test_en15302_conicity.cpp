@@ -14,6 +14,7 @@
 
 #include "wheelset/en15302/conicity.hpp"
 #include "wheelset/io/csv.hpp"
+#include "wheelset/track/track.hpp"
 
 // One namespace per file: the folder is compiled as one unity translation unit.
 namespace test_en15302_conicity {
