@@ -21,6 +21,7 @@
 
 #include "../support/least_squares_rates.hpp"
 #include "wheelset/io/csv.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 // One namespace per file: the folder is compiled as one unity translation unit.
 namespace test_taylor {
