@@ -40,6 +40,22 @@ void BM_DefaultComputationWithOutputFolder(benchmark::State& state) {
 }
 BENCHMARK(BM_DefaultComputationWithOutputFolder)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// --uncertainty on the bundled measured pair (MiniProf): the default run with its 16 replicas
+// against the same run without them (Arg 0). Issue target: at most 3 times the single run on
+// 2 cores; compare the two medians of one run.
+void BM_MeasuredPairUncertainty(benchmark::State& state) {
+  Options o;
+  o.wheel_file = std::string(WHEELSET_SHARED_DIR) + "/refdata/profiles/avg_wheel.whl";
+  o.rail_file = std::string(WHEELSET_SHARED_DIR) + "/refdata/profiles/avg_HR.BAN";
+  o.uncertainty = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(compute(o).backbone.size());
+}
+BENCHMARK(BM_MeasuredPairUncertainty)
+    ->Arg(0)
+    ->Arg(16)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 void BM_LargeFigure(benchmark::State& state) {
   plots::Figure f;
   f.columns = 2;

@@ -18,48 +18,11 @@
 namespace wheelset::cli {
 namespace {
 
-TrackSetup track_setup(const Options& o) {
-  TrackSetup setup;
-  setup.gauge = o.gauge_mm * 1e-3;
-  setup.rail_inclination = o.inclination > 0 ? 1.0 / o.inclination : 0.0;
-  setup.flange_back = o.flange_back_mm * 1e-3;
-  setup.nominal_radius = o.radius_mm * 1e-3;
-  return setup;
-}
-
-// The profile curve of measured points: interpolated, or smoothed by the filter wavelength
-// between the kinks the profile has (a flange-root corner stays a corner; profile_cleaning.hpp).
-ProfileCurve profile_curve(const ProfilePoints& points, double smoothing_mm,
-                           std::vector<std::string>* notes = nullptr) {
-  if (smoothing_mm <= 0) return ProfileCurve::from_points(points);
-  CleaningOptions options;
-  options.filter_wavelength = smoothing_mm * 1e-3;
-  CleaningReport cleaned = clean_profile(points, options);
-  if (notes != nullptr)
-    for (auto& n : cleaned.notes) notes->push_back(points.source + ": " + n);
-  return ProfileCurve::from_points(cleaned.points);
-}
-
 Track place(const Result& res, const Options& o, double wheel_smoothing_mm,
-            double rail_smoothing_mm, std::vector<std::string>* notes = nullptr) {
-  return Track(profile_curve(res.wheel_points, wheel_smoothing_mm, notes),
-               profile_curve(res.rail_points, rail_smoothing_mm, notes), track_setup(o));
-}
-
-// The noise level of a profile and the smoothing it gets: --smoothing if given (>= 0), else 0
-// for a generated profile and the discrepancy principle for a measured one.
-ProfileNoise profile_noise(const ProfilePoints& points, const Options& o) {
-  ProfileNoise n;
-  const NoiseEstimate e = estimate_noise(points);
-  n.sigma_mm = e.sigma * 1e3;
-  n.measured = !e.is_generated();
-  if (o.smoothing_mm >= 0) {
-    n.smoothing_mm = o.smoothing_mm;
-  } else if (n.measured) {
-    n.smoothing_mm = discrepancy_smoothing(points, e.sigma).filter_wavelength * 1e3;
-    n.automatic = true;
-  }
-  return n;
+            double rail_smoothing_mm) {
+  return Track(ProfileCurve::from_points(smoothed_points(res.wheel_points, wheel_smoothing_mm)),
+               ProfileCurve::from_points(smoothed_points(res.rail_points, rail_smoothing_mm)),
+               track_setup(o));
 }
 
 // The EN 15302 part for different left and right profiles (or diameters).
@@ -76,8 +39,10 @@ void compute_asymmetric(const Options& o, Result& res,
   }
   TrackSetup right = track_setup(o);
   if (o.radius_right_mm > 0) right.nominal_radius = o.radius_right_mm * 1e-3;
-  res.track_right.emplace(profile_curve(wheel_right, profile_noise(wheel_right, o).smoothing_mm),
-                          profile_curve(rail_right, profile_noise(rail_right, o).smoothing_mm),
+  res.track_right.emplace(ProfileCurve::from_points(smoothed_points(
+                              wheel_right, profile_noise(wheel_right, o).smoothing_mm)),
+                          ProfileCurve::from_points(smoothed_points(
+                              rail_right, profile_noise(rail_right, o).smoothing_mm)),
                           right);
   res.contact_right = find_centred_contact(*res.track_right);
   for (const auto& w : res.contact_right.warnings) res.warnings.push_back("right side: " + w);
@@ -140,7 +105,74 @@ SmoothingLevel smoothing_level(const Track& track, const CentredContact& c, doub
                          equivalent_conicity(delta_r_function(dr), 3e-3).nonlinear);
 }
 
+// The number of replicas of --uncertainty (uncertainty.hpp): by default 16 for a measured pair,
+// none for generated profiles; local profiles and different left and right sides have none.
+int replica_count(const Options& o, Result& res) {
+  if (res.local || res.asymmetric) {
+    if (o.uncertainty > 0)
+      res.warnings.push_back(
+          "--uncertainty: replicas are made of the profiles of a symmetric pair only; none "
+          "computed");
+    return 0;
+  }
+  const bool measured = res.wheel_noise.measured || res.rail_noise.measured;
+  return o.uncertainty >= 0 ? o.uncertainty : (measured ? 16 : 0);
+}
+
+// The spreads of the replicas started by compute(), once the nominal run is complete.
+void finish_uncertainty(const Options& o, Result& res,
+                        std::future<std::vector<ReplicaNumbers>>& replicas,
+                        std::chrono::steady_clock::time_point started) {
+  if (!replicas.valid()) return;
+  Options replica_options = o;
+  const std::vector<ReplicaNumbers> numbers = replicas.get();
+  replica_options.uncertainty = static_cast<int>(numbers.size());
+  res.uncertainty = summarize_replicas(
+      replica_options, res, numbers,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  const Uncertainty& u = *res.uncertainty;
+  if (u.failed > 0)
+    res.warnings.push_back(fmt::format(
+        "--uncertainty: {} of {} replicas gave no numbers (first: {}); the spreads are over the "
+        "others",
+        u.failed, u.replicas, u.failure));
+}
+
 }  // namespace
+
+TrackSetup track_setup(const Options& o) {
+  TrackSetup setup;
+  setup.gauge = o.gauge_mm * 1e-3;
+  setup.rail_inclination = o.inclination > 0 ? 1.0 / o.inclination : 0.0;
+  setup.flange_back = o.flange_back_mm * 1e-3;
+  setup.nominal_radius = o.radius_mm * 1e-3;
+  return setup;
+}
+
+ProfilePoints smoothed_points(const ProfilePoints& points, double smoothing_mm,
+                              std::vector<std::string>* notes) {
+  if (smoothing_mm <= 0) return points;
+  CleaningOptions options;
+  options.filter_wavelength = smoothing_mm * 1e-3;
+  CleaningReport cleaned = clean_profile(points, options);
+  if (notes != nullptr)
+    for (auto& n : cleaned.notes) notes->push_back(points.source + ": " + n);
+  return std::move(cleaned.points);
+}
+
+ProfileNoise profile_noise(const ProfilePoints& points, const Options& o) {
+  ProfileNoise n;
+  const NoiseEstimate e = estimate_noise(points);
+  n.sigma_mm = e.sigma * 1e3;
+  n.measured = !e.is_generated();
+  if (o.smoothing_mm >= 0) {
+    n.smoothing_mm = o.smoothing_mm;
+  } else if (n.measured) {
+    n.smoothing_mm = discrepancy_smoothing(points, e.sigma).filter_wavelength * 1e3;
+    n.automatic = true;
+  }
+  return n;
+}
 
 std::vector<std::pair<double, double>> read_poses(const std::string& file) {
   std::ifstream in(file);
@@ -199,6 +231,8 @@ Result compute(const Options& o,
   const std::vector<std::pair<double, double>> poses =
       o.poses_file.empty() ? std::vector<std::pair<double, double>>{} : read_poses(o.poses_file);
   std::future<DeltaRTable> en15302;
+  std::future<std::vector<ReplicaNumbers>> replicas;
+  Clock::time_point replicas_started;
   std::future<std::optional<SmoothingLevel>> smoothing;
   double other_smoothing = 0.0;
   if (o.is_local()) {
@@ -230,8 +264,12 @@ Result compute(const Options& o,
     res.wheel_noise = profile_noise(res.wheel_points, o);
     res.rail_noise = profile_noise(res.rail_points, o);
     std::vector<std::string> smoothing_notes;
-    res.track.emplace(
-        place(res, o, res.wheel_noise.smoothing_mm, res.rail_noise.smoothing_mm, &smoothing_notes));
+    res.wheel_smoothed =
+        smoothed_points(res.wheel_points, res.wheel_noise.smoothing_mm, &smoothing_notes);
+    res.rail_smoothed =
+        smoothed_points(res.rail_points, res.rail_noise.smoothing_mm, &smoothing_notes);
+    res.track.emplace(ProfileCurve::from_points(res.wheel_smoothed),
+                      ProfileCurve::from_points(res.rail_smoothed), track_setup(o));
     if (o.verbose)
       for (const auto& n : smoothing_notes) std::cerr << n << '\n';
     res.contact = find_centred_contact(*res.track);
@@ -240,10 +278,21 @@ Result compute(const Options& o,
                         res.contact.warnings.end());
     if (o.is_asymmetric()) {
       compute_asymmetric(o, res, read);
+      replica_count(o, res);  // none: says so if they were asked for
       timed("asymmetric pair: centred contacts, EN 15302 dr");
       return res;
     }
     timed("reading, placing, centred contact");
+    // The replicas of --uncertainty run on all cores beside the nominal stages: they need only
+    // the smoothed points, the noise and the yaw law, which are known from here on.
+    if (const int n = replica_count(o, res); n > 0) {
+      replicas_started = Clock::now();
+      Options replica_options = o;
+      replica_options.uncertainty = n;
+      replicas = std::async(std::launch::async, [&res, replica_options] {
+        return run_replicas(replica_options, res, {});
+      });
+    }
     functions = std::async(std::launch::async, [&res] {
       return ContactFunctions(*res.track, res.contact).table(kTableHalfWidth, kTableStep, res.yaw);
     });
@@ -380,6 +429,10 @@ Result compute(const Options& o,
         res.validity.lateral * 1e3));
   if (!res.functions.stopped.empty())
     res.warnings.push_back("the contact-function table ends early: " + res.functions.stopped);
+  if (res.local) replica_count(o, res);  // none: says so if they were asked for
+  report("uncertainty (replicas)", 0, 1);
+  finish_uncertainty(o, res, replicas, replicas_started);
+  timed("waiting for the replicas of --uncertainty");
   return res;
 }
 

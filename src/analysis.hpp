@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "local_profiles.hpp"
+#include "uncertainty.hpp"
 #include "wheelset/contact/functions.hpp"
 #include "wheelset/en15302/conicity.hpp"
 #include "wheelset/en15302/delta_r.hpp"
@@ -35,6 +36,9 @@ struct Options {
   // profile, the discrepancy principle for a measured one (profile/smoothing_criterion.hpp).
   double smoothing_mm = -1.0;
   double smoothing_check_mm = -1.0;  // second smoothing level; < 0: automatic; 0: off
+  // Replicas of the measurement for the spread of the headline numbers (uncertainty.hpp);
+  // < 0 (the default): 16 for a measured pair, 0 for generated profiles; 0: off.
+  int uncertainty = -1;
   std::vector<double> amplitudes_mm = {0.5, 1, 2, 3, 4, 5, 6};  // lateral backbone amplitudes
   std::vector<double> yaw_amplitudes_rad;                       // yaw backbone amplitudes
   // The contact-function table's yaw: psi(y) = yaw + yaw_per_mm * y (docs/conventions.md: the
@@ -101,10 +105,11 @@ struct Result {
   std::optional<Track> track_right;
   CentredContact contact_right;
   LocalSpecification local_spec;
-  std::optional<Track> track;               // real profiles only
-  ProfilePoints wheel_points, rail_points;  // as read (real profiles only)
-  ProfileNoise wheel_noise, rail_noise;     // real profiles only
-  CentredContact contact;                   // for --local: r, d, h and the given c-coefficients
+  std::optional<Track> track;                   // real profiles only
+  ProfilePoints wheel_points, rail_points;      // as read (real profiles only)
+  ProfileNoise wheel_noise, rail_noise;         // real profiles only
+  ProfilePoints wheel_smoothed, rail_smoothed;  // the points after smoothing (as read if none)
+  CentredContact contact;                       // for --local: r, d, h and the given c-coefficients
   ContactGeometry geometry;
   LinearKinematics linear;
   ContactFunctionTable functions;  // rigid rolling wheelset, ±10 mm, 0.01 mm steps, at `yaw`
@@ -118,6 +123,7 @@ struct Result {
   ValidityRadius validity;              // where the cubic model holds
   std::vector<BackboneEntry> backbone;
   std::optional<SmoothingCheck> smoothing;
+  std::optional<Uncertainty> uncertainty;  // --uncertainty (measured pairs by default)
   std::vector<std::string> warnings;
   double rtol = 1e-10;
   std::vector<std::pair<std::string, double>> timings;  // wall seconds per stage (--verbose)
@@ -127,6 +133,16 @@ inline const std::vector<double> kConicityAmplitudes = {1e-3, 2e-3, 3e-3, 4e-3, 
 constexpr double kTableHalfWidth = 0.010, kTableStep = 1e-5;
 
 std::vector<ConicityPoint> conicity_table(const DeltaRFunction& dr);
+
+// The steps of a run that the replicas of uncertainty.cpp repeat.
+TrackSetup track_setup(const Options& options);
+// The noise level of a profile and the smoothing it gets: --smoothing if given (>= 0), else 0
+// for a generated profile and the discrepancy principle for a measured one.
+ProfileNoise profile_noise(const ProfilePoints& points, const Options& options);
+// The points smoothed by the filter wavelength between the kinks the profile has (a flange-root
+// corner stays a corner; profile/smoothing.hpp); as given for smoothing_mm <= 0.
+ProfilePoints smoothed_points(const ProfilePoints& points, double smoothing_mm,
+                              std::vector<std::string>* notes = nullptr);
 
 // Runs everything. `progress(stage, done, total)` reports long stages (may be empty).
 // Throws InputError for bad input or a computation that fails.

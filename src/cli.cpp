@@ -137,6 +137,11 @@ int run_cli(int argc, char** argv) {
                  "second smoothing level [mm] whose effect on c2..c4, alpha and the 3 mm "
                  "conicity is reported (default: twice --smoothing, or 1 mm; 0: off)")
       ->check(CLI::Range(0.0, 50.0));
+  app.add_option("--uncertainty", o.uncertainty,
+                 "replicas of the measurement (noise at each profile's estimated sigma, run on "
+                 "threads) that give every headline number its 5-95 % spread (default: 16 for "
+                 "measured profiles, 0 for generated ones; 0: off)")
+      ->check(CLI::Range(0, 1000));
   auto* amplitudes_option =
       app.add_option("--amplitudes", o.amplitudes_mm,
                      "lateral amplitudes of the nonlinear orbits [mm], comma separated")

@@ -183,6 +183,127 @@ void print_asymmetric(const Result& res) {
   }
 }
 
+// The spreads of --uncertainty: each headline number as "value (p05 … p95)".
+void print_uncertainty(const Result& res) {
+  const Uncertainty& u = *res.uncertainty;
+  const std::size_t n = u.replicas;
+  fmt::print(
+      "\nUncertainty from the measurement noise ({} replicas in {:.1f} s; value (5 % … 95 % of "
+      "the replicas))\n",
+      n, u.seconds);
+  fmt::print(
+      "  replica: each profile as read plus noise of its sigma, {:.2f} um (wheel), {:.2f} um "
+      "(rail),\n  through {} and the whole computation again\n",
+      u.wheel_sigma_mm * 1e3, u.rail_sigma_mm * 1e3,
+      u.smoothing_rechosen ? "the default smoothing rule" : "the same --smoothing");
+  if (u.smoothing_rechosen)
+    fmt::print("  smoothing [mm]   wheel {}   rail {}\n",
+               format_with_spread(u.wheel_smoothing_mm * 1e-3, u.wheel_smoothing, n, 1e3),
+               format_with_spread(u.rail_smoothing_mm * 1e-3, u.rail_smoothing, n, 1e3));
+  if (u.failed == n) {
+    fmt::print("  no replica gave numbers: {}\n", u.failure);
+    return;
+  }
+  const auto& c = res.contact;
+  fmt::print("  r [mm]           {}\n", format_with_spread(c.rolling_radius, u.r, n, 1e3));
+  fmt::print("  d [mm]           {}\n", format_with_spread(c.semi_gauge, u.d, n, 1e3));
+  fmt::print("  h                {}\n", format_with_spread(c.conicity, u.h, n));
+  fmt::print("  c2w [1/m]        {}\n", format_with_spread(c.wheel_c[2], u.c2w, n));
+  fmt::print("  c2r [1/m]        {}\n", format_with_spread(c.rail_c[2], u.c2r, n));
+  fmt::print("  alpha/omega      {}\n", format_with_spread(res.linear.frequency_ratio, u.alpha, n));
+  fmt::print("  equivalent conicity\n    {:>6}  {:<32} {}\n", "A [mm]", "EN 15302 nonlinear",
+             "exact 3D");
+  for (std::size_t i = 0; i < res.conicity.size() && i < u.conicity.size(); ++i) {
+    const auto& ci = res.conicity[i];
+    fmt::print("    {:6.1f}  {:<32} {}\n", ci.amplitude * 1e3,
+               format_with_spread(ci.nonlinear, u.conicity[i], n),
+               std::isnan(ci.exact_3d) || !u.exact_3d[i].valid()
+                   ? std::string("-")
+                   : format_with_spread(ci.exact_3d, u.exact_3d[i], n));
+  }
+  if (!res.backbone.empty())
+    fmt::print("  orbits (exact 3D)\n    {:>9}  {:<32} {}\n", "amplitude", "L [m]", "tan ge");
+  for (std::size_t i = 0; i < res.backbone.size() && i < u.wavelength.size(); ++i) {
+    const auto& b = res.backbone[i];
+    const std::string amplitude = b.kind == AmplitudeKind::kLateral
+                                      ? fmt::format("{:.2f} mm", b.amplitude * 1e3)
+                                      : fmt::format("{:.2f} mrad", b.amplitude * 1e3);
+    if (!b.orbit.ok || !u.wavelength[i].valid()) {
+      fmt::print("    {:>9}  {}\n", amplitude,
+                 !b.orbit.ok ? "no nominal orbit"
+                             : fmt::format("no replica closed its orbit without a missed jump"));
+      continue;
+    }
+    fmt::print("    {:>9}  {:<32} {}\n", amplitude,
+               format_with_spread(b.orbit.wavelength, u.wavelength[i], n),
+               format_with_spread(b.orbit.equivalent_conicity, u.orbit_conicity[i], n));
+  }
+  fmt::print("  contact jumps within 6 mm: {} per replica (the nominal table has {})\n",
+             format_with_spread(static_cast<double>(u.jumps.size()), u.jump_count, n),
+             u.jumps.size());
+  for (const auto& j : u.jumps)
+    if (j.nominal > 0)
+      fmt::print("    y [mm] {} wheel  {}\n", j.side == 0 ? "left " : "right",
+                 j.lateral.valid()
+                     ? format_with_spread(j.nominal, j.lateral, n, 1e3)
+                     : fmt::format("{:+.4f} (in no replica within 0.5 mm)", j.nominal * 1e3));
+  fmt::print(
+      "  (the spread that noise of the estimated sigma gives each number: digits beyond it are "
+      "noise;\n   \"(k of N)\": only k replicas gave the number, e.g. an orbit that missed a "
+      "jump)\n");
+}
+
+nlohmann::json spread_json(const Spread& s, double scale = 1.0) {
+  if (!s.valid()) return nullptr;
+  return {
+      {"p05", s.p05 * scale}, {"p50", s.p50 * scale}, {"p95", s.p95 * scale}, {"count", s.count}};
+}
+
+nlohmann::json uncertainty_json(const Result& res) {
+  const Uncertainty& u = *res.uncertainty;
+  nlohmann::json j;
+  j["replicas"] = u.replicas;
+  j["failed"] = u.failed;
+  if (!u.failure.empty()) j["first_failure"] = u.failure;
+  j["seconds"] = u.seconds;
+  j["method"] =
+      "replicas of the measurement: each profile as read + N(0, sigma^2) noise per point, "
+      "through the same estimator; quantiles 5/50/95 % of the replicas";
+  j["noise_sigma_mm"] = {{"wheel", u.wheel_sigma_mm}, {"rail", u.rail_sigma_mm}};
+  j["smoothing_mm"] = {{"wheel", u.wheel_smoothing_mm}, {"rail", u.rail_smoothing_mm}};
+  j["smoothing_rechosen"] = u.smoothing_rechosen;
+  j["replica_smoothing_mm"] = {{"wheel", spread_json(u.wheel_smoothing, 1e3)},
+                               {"rail", spread_json(u.rail_smoothing, 1e3)}};
+  j["nominal"] = {{"r_m", spread_json(u.r)},   {"d_m", spread_json(u.d)},
+                  {"h", spread_json(u.h)},     {"c2w", spread_json(u.c2w)},
+                  {"c2r", spread_json(u.c2r)}, {"alpha", spread_json(u.alpha)}};
+  nlohmann::json conicity = nlohmann::json::array();
+  for (std::size_t i = 0; i < u.conicity.size(); ++i)
+    conicity.push_back({{"amplitude_mm", kConicityAmplitudes[i] * 1e3},
+                        {"en15302_nonlinear", spread_json(u.conicity[i])},
+                        {"exact_3d", spread_json(u.exact_3d[i])}});
+  j["conicity"] = conicity;
+  nlohmann::json backbone = nlohmann::json::array();
+  for (std::size_t i = 0; i < res.backbone.size() && i < u.wavelength.size(); ++i) {
+    const auto& b = res.backbone[i];
+    const bool lateral = b.kind == AmplitudeKind::kLateral;
+    backbone.push_back({{"given", lateral ? "lateral" : "yaw"},
+                        {lateral ? "lateral_amplitude_mm" : "yaw_amplitude_rad",
+                         lateral ? b.amplitude * 1e3 : b.amplitude},
+                        {"wavelength_m", spread_json(u.wavelength[i])},
+                        {"equivalent_conicity", spread_json(u.orbit_conicity[i])}});
+  }
+  j["backbone"] = backbone;
+  nlohmann::json jumps = nlohmann::json::array();
+  for (const auto& jp : u.jumps)
+    jumps.push_back({{"y_mm", jp.nominal * 1e3},
+                     {"side", jp.side == 0 ? "left" : "right"},
+                     {"y_mm_spread", spread_json(jp.lateral, 1e3)}});
+  j["jumps"] = jumps;
+  j["jumps_within_6mm"] = spread_json(u.jump_count);
+  return j;
+}
+
 nlohmann::json nominal_json(const CentredContact& c) {
   return {{"r_m", c.rolling_radius},
           {"d_m", c.semi_gauge},
@@ -456,6 +577,7 @@ void print_text(const Options& o, const Result& res) {
   fmt::print("\nEquivalent conicity (from the {})\n", res.conicity_source);
   print_conicity(res.conicity);
   if (res.smoothing) print_smoothing(*res.smoothing);
+  if (res.uncertainty) print_uncertainty(res);
   if (!res.warnings.empty()) {
     fmt::print("\nWarnings\n");
     for (const auto& w : res.warnings) fmt::print("  - {}\n", w);
@@ -514,6 +636,7 @@ nlohmann::json to_json(const Options& o, const Result& res) {
     j["en15302_jumps"] = en_jumps;
     j["conicity"] = conicity_json(res.conicity);
     j["conicity_source"] = res.conicity_source;
+    j["uncertainty"] = res.uncertainty ? uncertainty_json(res) : nlohmann::json(nullptr);
     j["warnings"] = res.warnings;
     return j;
   }
@@ -610,6 +733,7 @@ nlohmann::json to_json(const Options& o, const Result& res) {
     j["smoothing_check"] = {{"used", level(res.smoothing->used)},
                             {"other", level(res.smoothing->other)}};
   }
+  j["uncertainty"] = res.uncertainty ? uncertainty_json(res) : nlohmann::json(nullptr);
   j["warnings"] = res.warnings;
   return j;
 }

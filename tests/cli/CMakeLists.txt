@@ -23,3 +23,11 @@ target_compile_definitions(test_output_folder PRIVATE
   WHEELSET_PROFILE_DIR="${WHEELSET_PROFILE_DIR}")
 add_dependencies(test_output_folder wheelset-kin)
 gtest_discover_tests(test_output_folder PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+
+# --uncertainty (uncertainty.hpp): quantiles, defaults, reproducibility, calibration, in-process.
+add_executable(test_uncertainty test_uncertainty.cpp)
+target_link_libraries(test_uncertainty PRIVATE wheelset_cli wheelset_build_flags GTest::gtest_main)
+target_compile_definitions(test_uncertainty PRIVATE
+  WHEELSET_PROFILE_DIR="${WHEELSET_PROFILE_DIR}"
+  WHEELSET_SHARED_DIR="${WHEELSET_SHARED_DIR}")
+gtest_discover_tests(test_uncertainty PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)

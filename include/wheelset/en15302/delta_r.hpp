@@ -178,12 +178,20 @@ inline SideContact independent_wheel_contact(const Track& track, int side, doubl
   const detail::ShiftedGap gap{track, shift};
 
   // Dense scan: every local minimum wider than the scan step, polished.
+  // The scan evaluates both curves along increasing q (ProfileCurve::values_increasing, the
+  // same numbers as gap(q), without a segment lookup per point).
   const int n = std::max(20, static_cast<int>(std::ceil((hi - lo) / options.scan_step)));
-  std::vector<double> qs(static_cast<std::size_t>(n) + 1), gs(qs.size());
-  for (std::size_t i = 0; i < qs.size(); ++i) {
-    qs[i] = i + 1 == qs.size() ? hi : lo + (hi - lo) * static_cast<double>(i) / n;
-    gs[i] = gap(qs[i]);
+  const std::size_t count = static_cast<std::size_t>(n) + 1;
+  std::vector<double> qs(count), gs(count), wheel_at(count), wheel_radius(count), rail_z(count),
+      scratch(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    qs[i] = i + 1 == count ? hi : lo + (hi - lo) * static_cast<double>(i) / n;
+    wheel_at[i] = qs[i] - shift - q_tape;  // Track::wheel_radius's argument
   }
+  wheel.values_increasing(wheel_at.data(), count, scratch.data(), wheel_radius.data());
+  track.rail().values_increasing(qs.data(), count, scratch.data(), rail_z.data());
+  const double r0 = track.setup().nominal_radius;
+  for (std::size_t i = 0; i < count; ++i) gs[i] = -(wheel_radius[i] + r0) - rail_z[i];
   struct Minimum {
     double q, g;
   };

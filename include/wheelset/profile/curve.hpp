@@ -150,6 +150,22 @@ class ProfileCurve {
     out[0] += shift_z_;
   }
 
+  // value(x[k]) for k < n, x non-decreasing: identical results, faster for a spline (its
+  // segments are walked, not looked up). `local` is a caller's buffer of n values.
+  void values_increasing(const double* x, std::size_t n, double* local, double* out) const {
+    for (std::size_t k = 0; k < n; ++k) local[k] = x[k] - shift_x_;
+    if (const auto* spline = std::get_if<QuinticSpline>(&shape_)) {
+      spline->values_increasing(local, n, out);
+    } else {
+      std::visit(
+          [&](const auto& shape) {
+            for (std::size_t k = 0; k < n; ++k) out[k] = shape.derivative(local[k], 0);
+          },
+          shape_);
+    }
+    for (std::size_t k = 0; k < n; ++k) out[k] = out[k] + shift_z_;
+  }
+
   // The same curve moved by (dx, dz): value(x) = old value(x − dx) + dz. Exact for every shape.
   ProfileCurve shifted(double dx, double dz) const {
     ProfileCurve moved = *this;

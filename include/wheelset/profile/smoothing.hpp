@@ -136,9 +136,12 @@ inline CleaningReport clean_profile(const ProfilePoints& points, const CleaningO
                                    points.lateral.begin() + static_cast<std::ptrdiff_t>(e + 1));
       const std::vector<double> zs(points.vertical.begin() + static_cast<std::ptrdiff_t>(a),
                                    points.vertical.begin() + static_cast<std::ptrdiff_t>(e + 1));
-      const QuinticSpline s = QuinticSpline::smoothed(xs, zs, options.filter_wavelength);
+      // The smoothed values at the points (the smoothed spline of QuinticSpline::smoothed
+      // interpolates them).
+      const std::vector<double> smooth =
+          detail::whittaker_values(xs, zs, options.filter_wavelength);
       for (std::size_t i = a; i <= e; ++i) {
-        const double v = s.value(points.lateral[i]);
+        const double v = smooth[i - a];
         largest = std::max(largest, std::abs(v - points.vertical[i]));
         const bool shared = (i == a && p > 0) || (i == e && p + 2 < bounds.size());
         if (shared) {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <array>
@@ -80,6 +81,17 @@ class QuinticSpline {
   template <typename T>
   T value(const T& x) const {
     return derivative(x, 0);
+  }
+  // value(x[k]) for k < n, x non-decreasing (a scan): the segments are walked instead of
+  // looked up, with the same segment and arithmetic as value(), so the results are identical.
+  void values_increasing(const double* x, std::size_t n, double* out) const {
+    if (n == 0) return;
+    const std::size_t last = coefficients_.size() - 1;
+    std::size_t i = segment(x[0]);
+    for (std::size_t k = 0; k < n; ++k) {
+      while (i < last && x[k] >= knots_[i + 1]) ++i;
+      out[k] = detail::polynomial_derivative(coefficients_[i], x[k] - knots_[i], 0);
+    }
   }
 
   double lower() const { return knots_.front(); }
@@ -336,10 +348,13 @@ inline QuinticSpline QuinticSpline::with_break_indices(const std::vector<double>
   return out;
 }
 
-inline QuinticSpline QuinticSpline::smoothed(const std::vector<double>& x,
-                                             const std::vector<double>& y,
-                                             double filter_wavelength) {
-  if (!(filter_wavelength > 0)) return QuinticSpline(x, y);
+namespace detail {
+// The smoothed values of QuinticSpline::smoothed at the points: the Whittaker smoother with third
+// differences, (I + λ DᵀD) z = y, solved by a sparse LDLᵀ factorisation (the matrix is symmetric
+// positive definite and banded).
+inline std::vector<double> whittaker_values(const std::vector<double>& x,
+                                            const std::vector<double>& y,
+                                            double filter_wavelength) {
   const std::size_t m = x.size();
   if (m < 6) throw InputError("smoothing needs at least 6 points");
   std::vector<double> spacing(m - 1);
@@ -367,11 +382,22 @@ inline QuinticSpline QuinticSpline::smoothed(const std::vector<double>& x,
   Eigen::SparseMatrix<double> system =
       lambda * Eigen::SparseMatrix<double>(diff.transpose() * diff);
   for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(m); ++i) system.coeffRef(i, i) += 1.0;
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(system);
-  if (lu.info() != Eigen::Success) throw InputError("smoothing: linear system could not be solved");
+  // Natural ordering: the band needs no fill-reducing permutation.
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+      ldlt(system);
+  if (ldlt.info() != Eigen::Success)
+    throw InputError("smoothing: linear system could not be solved");
   const Eigen::VectorXd z =
-      lu.solve(Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(m)));
-  return QuinticSpline(x, std::vector<double>(z.data(), z.data() + m));
+      ldlt.solve(Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(m)));
+  return std::vector<double>(z.data(), z.data() + m);
+}
+}  // namespace detail
+
+inline QuinticSpline QuinticSpline::smoothed(const std::vector<double>& x,
+                                             const std::vector<double>& y,
+                                             double filter_wavelength) {
+  if (!(filter_wavelength > 0)) return QuinticSpline(x, y);
+  return QuinticSpline(x, detail::whittaker_values(x, y, filter_wavelength));
 }
 
 }  // namespace wheelset

@@ -1,0 +1,176 @@
+// --uncertainty (src/uncertainty.hpp): the quantiles against their definition, the text format,
+// the defaults (on for measured pairs, off for generated ones), reproducibility, and the
+// calibration of the intervals on S1002/UIC60 measured with σ = 5 µm at 0.2 mm: the 5–95 %
+// interval of the EN 15302 conicity at 3 mm contains the clean profiles' value, and its width
+// agrees with the seed-to-seed scatter of the nominal values (a second, independent estimate of
+// the same spread). scripts/calibrate-uncertainty checks the coverage over 50 seeds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "analysis.hpp"
+#include "uncertainty.hpp"
+#include "wheelset/io/any.hpp"
+#include "wheelset/io/write.hpp"
+#include "wheelset/profile/instrument.hpp"
+
+namespace test_uncertainty {
+
+using namespace wheelset;
+using namespace wheelset::cli;
+
+const std::string kProfiles = WHEELSET_PROFILE_DIR;
+const std::string kRefdata = std::string(WHEELSET_SHARED_DIR) + "/refdata/profiles";
+
+TEST(Spread, QuantilesFollowTheLinearInterpolationOfOrderStatistics) {
+  // 1 … 16 shuffled, with failed replicas (NaN) left out: position q (n − 1) in the sorted list.
+  std::vector<double> v = {16, 3, 9, 1, 12, 5, 14, 7, 2, 10, 6, 15, 8, 11, 4, 13};
+  v.push_back(std::numeric_limits<double>::quiet_NaN());
+  const Spread s = spread_of(v);
+  EXPECT_EQ(s.count, 16u);
+  EXPECT_DOUBLE_EQ(s.p05, 1.0 + 0.05 * 15);  // 1.75
+  EXPECT_DOUBLE_EQ(s.p50, 8.5);
+  EXPECT_DOUBLE_EQ(s.p95, 1.0 + 0.95 * 15);  // 15.25
+  EXPECT_FALSE(spread_of({std::numeric_limits<double>::quiet_NaN()}).valid());
+  const Spread one = spread_of({0.25});
+  EXPECT_EQ(one.count, 1u);
+  EXPECT_DOUBLE_EQ(one.p05, 0.25);
+  EXPECT_DOUBLE_EQ(one.p95, 0.25);
+}
+
+TEST(Spread, TextShowsTheDigitsTheIntervalResolves) {
+  Spread s;
+  s.p05 = 0.176;
+  s.p50 = 0.181;
+  s.p95 = 0.186;
+  s.count = 16;
+  EXPECT_EQ(format_with_spread(0.181, s, 16), "0.181 (0.176 … 0.186)");
+  s.count = 12;
+  EXPECT_EQ(format_with_spread(0.181, s, 16), "0.181 (0.176 … 0.186) (12 of 16)");
+  // Metres shown in millimetres: a width of 0.06 mm, two significant digits of it.
+  Spread r;
+  r.p05 = 0.45991;
+  r.p95 = 0.45997;
+  r.count = 16;
+  EXPECT_EQ(format_with_spread(0.45994, r, 16, 1e3), "459.940 (459.910 … 459.970)");
+}
+
+// Runs the CLI's computation on two profile files with the given options.
+Result run(const std::string& wheel, const std::string& rail, Options o = {}) {
+  o.wheel_file = wheel;
+  o.rail_file = rail;
+  return compute(o);
+}
+
+TEST(Uncertainty, OffForGeneratedProfilesOnForMeasuredOnes) {
+  Options o;
+  o.amplitudes_mm = {};
+  const Result generated = run(kProfiles + "/S1002.csv", kProfiles + "/UIC60.csv", o);
+  EXPECT_FALSE(generated.uncertainty.has_value());
+
+  const Result measured = run(kRefdata + "/avg_wheel.whl", kRefdata + "/avg_HR.BAN", o);
+  ASSERT_TRUE(measured.uncertainty.has_value());
+  const Uncertainty& u = *measured.uncertainty;
+  EXPECT_EQ(u.replicas, 16u);
+  EXPECT_EQ(u.failed, 0u) << u.failure;
+  EXPECT_DOUBLE_EQ(u.wheel_sigma_mm, measured.wheel_noise.sigma_mm);
+  EXPECT_DOUBLE_EQ(u.rail_sigma_mm, measured.rail_noise.sigma_mm);
+  EXPECT_TRUE(u.smoothing_rechosen);
+  ASSERT_EQ(u.conicity.size(), kConicityAmplitudes.size());
+  for (std::size_t i = 0; i < u.conicity.size(); ++i) {
+    EXPECT_EQ(u.conicity[i].count, 16u);
+    EXPECT_LE(u.conicity[i].p05, u.conicity[i].p50);
+    EXPECT_LE(u.conicity[i].p50, u.conicity[i].p95);
+    EXPECT_LT(u.conicity[i].p05, u.conicity[i].p95) << "noise of some um must move the conicity";
+  }
+
+  o.uncertainty = 0;  // --uncertainty 0 turns it off
+  EXPECT_FALSE(
+      run(kRefdata + "/avg_wheel.whl", kRefdata + "/avg_HR.BAN", o).uncertainty.has_value());
+}
+
+TEST(Uncertainty, ReplicasAreReproducible) {
+  // Seeds follow from the replica numbers, so the threads' order does not matter.
+  Options o;
+  o.amplitudes_mm = {2.0};
+  o.uncertainty = 6;
+  const Result a = run(kRefdata + "/avg_wheel.whl", kRefdata + "/avg_HR.BAN", o);
+  const Result b = run(kRefdata + "/avg_wheel.whl", kRefdata + "/avg_HR.BAN", o);
+  ASSERT_TRUE(a.uncertainty && b.uncertainty);
+  EXPECT_EQ(a.uncertainty->h.p05, b.uncertainty->h.p05);
+  EXPECT_EQ(a.uncertainty->h.p95, b.uncertainty->h.p95);
+  EXPECT_EQ(a.uncertainty->conicity[2].p50, b.uncertainty->conicity[2].p50);
+  EXPECT_EQ(a.uncertainty->wavelength[0].count, b.uncertainty->wavelength[0].count);
+  if (a.uncertainty->wavelength[0].valid()) {
+    EXPECT_EQ(a.uncertainty->wavelength[0].p50, b.uncertainty->wavelength[0].p50);
+  }
+}
+
+// S1002 and UIC60 as an instrument records them: resampled at 0.2 mm, noise of σ = 5 µm
+// (independent seeds for wheel and rail), written as CSV files.
+std::pair<std::string, std::string> measured_pair(std::uint64_t seed) {
+  const auto folder = std::filesystem::temp_directory_path() /
+                      ("wheelset_uncertainty_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  InstrumentErrors errors;
+  errors.noise_sigma = 5e-6;
+  errors.step = 2e-4;
+  auto one = [&](const std::string& file, ProfileKind kind, std::uint64_t s) {
+    ProfileFormatOptions options;
+    options.kind = kind;
+    errors.seed = s;
+    const ProfilePoints p = simulate_measurement(read_profile_any(file, options).points, errors);
+    const auto path = folder / (std::string(kind == ProfileKind::wheel ? "wheel_" : "rail_") +
+                                std::to_string(seed) + ".csv");
+    write_profile(path, p, kind, ProfileFormat::csv);
+    return path.string();
+  };
+  return {one(kProfiles + "/S1002.csv", ProfileKind::wheel, seed),
+          one(kProfiles + "/UIC60.csv", ProfileKind::rail, 1'000'000 + seed)};
+}
+
+TEST(UncertaintyCalibration, IntervalsOfTheConicityAt3mmContainTheCleanValue) {
+  Options o;
+  o.amplitudes_mm = {};  // the EN 15302 conicity needs no orbits
+  const Result clean = run(kProfiles + "/S1002.csv", kProfiles + "/UIC60.csv", o);
+  const double truth = clean.conicity[2].nonlinear;  // 3 mm
+  ASSERT_NEAR(clean.conicity[2].amplitude, 3e-3, 1e-12);
+  const std::vector<std::uint64_t> seeds = {1, 2, 3, 4, 5};
+  int inside = 0;
+  std::vector<double> nominal, width;
+  for (const auto seed : seeds) {
+    const auto [wheel, rail] = measured_pair(seed);
+    const Result r = run(wheel, rail, o);
+    ASSERT_TRUE(r.uncertainty.has_value());
+    const Spread& s = r.uncertainty->conicity[2];
+    ASSERT_EQ(s.count, 16u) << r.uncertainty->failure;
+    inside += s.p05 <= truth && truth <= s.p95;
+    nominal.push_back(r.conicity[2].nonlinear);
+    width.push_back(s.p95 - s.p05);
+    std::cout << "seed " << seed << ": " << format_with_spread(r.conicity[2].nonlinear, s, 16)
+              << " (clean " << truth << ")\n";
+    std::filesystem::remove(wheel);
+    std::filesystem::remove(rail);
+  }
+  EXPECT_GE(inside, 4) << "of 5 seeds; clean value " << truth;
+  // The replicas' spread against the seed-to-seed scatter of the nominal values: a Gaussian's
+  // 5–95 % width is 3.29 σ. Five seeds estimate σ to about ±35 %: a factor 2 either way.
+  const double mean = std::accumulate(nominal.begin(), nominal.end(), 0.0) / 5;
+  double ss = 0;
+  for (const double v : nominal) ss += (v - mean) * (v - mean);
+  const double scatter = std::sqrt(ss / 4);
+  const double replica_sigma = std::accumulate(width.begin(), width.end(), 0.0) / 5 / 3.29;
+  std::cout << "replica sigma " << replica_sigma << ", seed-to-seed scatter " << scatter << '\n';
+  EXPECT_GT(replica_sigma, scatter / 2) << "scatter " << scatter;
+  EXPECT_LT(replica_sigma, scatter * 2) << "scatter " << scatter;
+}
+
+}  // namespace test_uncertainty
