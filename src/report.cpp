@@ -188,12 +188,12 @@ void print_uncertainty(const Result& res) {
   const Uncertainty& u = *res.uncertainty;
   const std::size_t n = u.replicas;
   fmt::print(
-      "\nUncertainty from the measurement noise ({} replicas in {:.1f} s; value (5 % … 95 % of "
-      "the replicas))\n",
+      "\nUncertainty from the measurement noise ({} replicas in {:.1f} s; value (5 % … 95 % "
+      "quantiles of the replicas))\n",
       n, u.seconds);
   fmt::print(
-      "  replica: each profile as read plus noise of its sigma, {:.2f} um (wheel), {:.2f} um "
-      "(rail),\n  through {} and the whole computation again\n",
+      "  replica: each smoothed profile at its measured points plus noise of its sigma, {:.2f} "
+      "um (wheel),\n  {:.2f} um (rail), through {} and the whole computation again\n",
       u.wheel_sigma_mm * 1e3, u.rail_sigma_mm * 1e3,
       u.smoothing_rechosen ? "the default smoothing rule" : "the same --smoothing");
   if (u.smoothing_rechosen)
@@ -267,8 +267,9 @@ nlohmann::json uncertainty_json(const Result& res) {
   if (!u.failure.empty()) j["first_failure"] = u.failure;
   j["seconds"] = u.seconds;
   j["method"] =
-      "replicas of the measurement: each profile as read + N(0, sigma^2) noise per point, "
-      "through the same estimator; quantiles 5/50/95 % of the replicas";
+      "parametric bootstrap: each smoothed profile at its measured points + N(0, sigma^2) noise, "
+      "through the same estimator; quantiles 5/50/95 % of the replicas (Hyndman-Fan definition "
+      "6: with 16 replicas the 5-95 % interval is their range)";
   j["noise_sigma_mm"] = {{"wheel", u.wheel_sigma_mm}, {"rail", u.rail_sigma_mm}};
   j["smoothing_mm"] = {{"wheel", u.wheel_smoothing_mm}, {"rail", u.rail_smoothing_mm}};
   j["smoothing_rechosen"] = u.smoothing_rechosen;

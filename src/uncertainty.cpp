@@ -33,9 +33,14 @@ std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Quantile q of sorted values (linear interpolation between order statistics).
+// Quantile q of sorted values: Hyndman and Fan's definition 6, position q (n + 1) in the sorted
+// list (1-based), linear between neighbours and clamped to the extremes. With it the expected
+// share of the distribution below the k-th of n values is k / (n + 1), so a 5-95 % interval
+// covers 90 % on average; numpy's default (definition 7, position 1 + q (n − 1)) covers about
+// 79 % with n = 16.
 double quantile(const std::vector<double>& sorted, double q) {
-  const double position = q * static_cast<double>(sorted.size() - 1);
+  const double n = static_cast<double>(sorted.size());
+  const double position = std::clamp(q * (n + 1) - 1, 0.0, n - 1);  // 0-based
   const auto below = static_cast<std::size_t>(std::floor(position));
   const std::size_t above = std::min(below + 1, sorted.size() - 1);
   const double t = position - static_cast<double>(below);
@@ -88,12 +93,10 @@ Spread spread_of(std::vector<double> values) {
 ReplicaNumbers replica_numbers(const Options& o, const Result& nominal, std::size_t replica) {
   ReplicaNumbers out;
   const std::uint64_t k = static_cast<std::uint64_t>(replica);
-  // The pair perturbed as a second measurement would perturb it: the points as read plus noise
-  // of each profile's estimated σ (independent seeds per replica and profile).
   const ProfilePoints wheel = replica_profile(
-      nominal.wheel_points, nominal.wheel_noise.sigma_mm * 1e-3, splitmix64(2 * k + 1));
+      nominal.wheel_smoothed, nominal.wheel_noise.sigma_mm * 1e-3, splitmix64(2 * k + 1));
   const ProfilePoints rail = replica_profile(
-      nominal.rail_points, nominal.rail_noise.sigma_mm * 1e-3, splitmix64(2 * k + 2));
+      nominal.rail_smoothed, nominal.rail_noise.sigma_mm * 1e-3, splitmix64(2 * k + 2));
   // The same estimator as the nominal run: the default rule again, or the --smoothing given.
   const ProfileNoise wheel_noise = profile_noise(wheel, o), rail_noise = profile_noise(rail, o);
   out.wheel_sigma = wheel_noise.sigma_mm * 1e-3;
@@ -252,6 +255,11 @@ Uncertainty estimate_uncertainty(const Options& o, const Result& nominal,
 
 std::string format_with_spread(double value, const Spread& s, std::size_t replicas, double scale) {
   if (!s.valid()) return fmt::format("{:.6g} (no replica gave a value)", value * scale);
+  // Quantiles of fewer than half the replicas say more about which replicas failed than about
+  // the spread.
+  if (2 * s.count < replicas)
+    return fmt::format("{:.6g} (only {} of {} replicas gave a value: no spread)", value * scale,
+                       s.count, replicas);
   const double width = (s.p95 - s.p05) * std::abs(scale);
   const double magnitude =
       std::max({std::abs(value), std::abs(s.p05), std::abs(s.p95)}) * std::abs(scale);

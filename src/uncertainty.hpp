@@ -1,25 +1,26 @@
 // The uncertainty of the headline numbers of a measured pair (--uncertainty N): replicas of the
 // measurement.
 //
-// Method. The nominal run estimates the noise σ of each profile from its own points
-// (profile/noise.hpp) and smooths it (profile/smoothing_criterion.hpp). Replica k is the pair
-// perturbed as a second measurement would perturb it: each profile's points as read plus
-// independent N(0, σ²) noise (the instrument simulator, profile/instrument.hpp; seeds fixed per
-// replica, so the result does not depend on the threads). It goes through the same estimator as
-// the nominal run: the noise estimate and the discrepancy-principle smoothing again (or the
-// --smoothing given), the placement, the centred contact, the EN 15302 Δr and conicity, the
-// orbits and the contact-function jumps. Each number is reported by its 5 %, 50 % and 95 %
-// quantiles over the replicas that gave a value (linear interpolation between order statistics,
-// numpy's default).
+// Method: a parametric bootstrap of the measurement. The nominal run estimates the noise σ of
+// each profile from its own points (profile/noise.hpp) and smooths it
+// (profile/smoothing_criterion.hpp). Replica k takes the smoothed profile at the measured
+// abscissae, the best estimate of the true profile, adds independent N(0, σ²) noise to each point
+// (the instrument simulator, profile/instrument.hpp; seeds fixed per replica, so the result does
+// not depend on the threads) and puts it through the same estimator as the nominal run: the
+// noise estimate and the discrepancy-principle smoothing again (or the --smoothing given), the
+// placement, the centred contact, the EN 15302 Δr and conicity, the orbits and the
+// contact-function jumps. Each number is reported by its 5 %, 50 % and 95 % quantiles over the
+// replicas that gave a value, with Hyndman and Fan's definition 6 (plotting position k/(n + 1)):
+// its 5–95 % interval covers 90 % of the distribution on average, where numpy's default
+// (definition 7) covers about 79 % with 16 replicas. With 16 replicas the 5 % and 95 % quantiles
+// are the smallest and largest value.
 //
-// Why the points as read, and not the smoothed profile plus noise (the textbook parametric
-// bootstrap): the smoothing biases the numbers (S1002/UIC60: the EN 15302 conicity at 3 mm by
-// +0.0025 at a 2 mm wavelength, +0.004 at 3 mm, mostly from the rail's curvature jumps), and a
-// replica built on the smoothed profile cannot see that bias, since its curvature jumps are
-// already smoothed away: on 50 seeds of S1002/UIC60 with σ = 5 µm at 0.2 mm its 5–95 %
-// intervals held the clean value in 78 %. The replicas of the points as read carry σ√2 of noise
-// in all, re-choose a longer smoothing and so see its effect; they held it in 86 %
-// (scripts/calibrate-uncertainty).
+// Calibration (scripts/calibrate-uncertainty, 50 seeds of S1002/UIC60 measured with σ = 5 µm at
+// 0.2 mm): the interval of the EN 15302 conicity at 3 mm holds the clean profiles' value in 44 of
+// 50 seeds (88 %); with definition 7 in 39 of 50. What the replicas cannot see is the bias of
+// the smoothing itself (their base is already smooth): on the clean pair the 3 mm conicity rises
+// by 0.0025 at a 2 mm filter wavelength and by 0.004 at 3 mm, mostly from the rail's curvature
+// jumps, about half the seed-to-seed spread at σ = 5 µm.
 //
 // Left out of the replicas, because their numbers do not need it: the Taylor coefficients,
 // the smoothing check, --poses, the orbits' trajectories; the contact-function table is
@@ -108,7 +109,8 @@ Uncertainty estimate_uncertainty(const Options& options, const Result& nominal,
 
 // "0.181 (0.176 … 0.186)": the value with the 5–95 % interval, to the digits the interval's
 // width resolves (two significant digits of p95 − p05); `scale` multiplies all three (e.g. 1e3
-// for mm). "(k of N)" is added where fewer than `replicas` gave a value.
+// for mm). "(k of N)" is added where fewer than `replicas` gave a value; below half of them no
+// interval is shown.
 std::string format_with_spread(double value, const Spread& s, std::size_t replicas,
                                double scale = 1.0);
 

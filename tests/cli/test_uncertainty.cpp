@@ -30,15 +30,23 @@ using namespace wheelset::cli;
 const std::string kProfiles = WHEELSET_PROFILE_DIR;
 const std::string kRefdata = std::string(WHEELSET_SHARED_DIR) + "/refdata/profiles";
 
-TEST(Spread, QuantilesFollowTheLinearInterpolationOfOrderStatistics) {
-  // 1 … 16 shuffled, with failed replicas (NaN) left out: position q (n − 1) in the sorted list.
-  std::vector<double> v = {16, 3, 9, 1, 12, 5, 14, 7, 2, 10, 6, 15, 8, 11, 4, 13};
+TEST(Spread, QuantilesFollowThePlottingPositionsKOverNPlusOne) {
+  // Hyndman and Fan's definition 6: quantile q at position q (n + 1) of the sorted values
+  // (1-based), linear between neighbours, clamped to the extremes. 1 … 40 shuffled: q = 0.05 at
+  // 2.05, q = 0.95 at 38.95; failed replicas (NaN) left out.
+  std::vector<double> v;
+  for (int i = 0; i < 40; ++i) v.push_back((i * 17) % 40 + 1);
   v.push_back(std::numeric_limits<double>::quiet_NaN());
   const Spread s = spread_of(v);
-  EXPECT_EQ(s.count, 16u);
-  EXPECT_DOUBLE_EQ(s.p05, 1.0 + 0.05 * 15);  // 1.75
-  EXPECT_DOUBLE_EQ(s.p50, 8.5);
-  EXPECT_DOUBLE_EQ(s.p95, 1.0 + 0.95 * 15);  // 15.25
+  EXPECT_EQ(s.count, 40u);
+  EXPECT_DOUBLE_EQ(s.p05, 2.05);
+  EXPECT_DOUBLE_EQ(s.p50, 20.5);
+  EXPECT_DOUBLE_EQ(s.p95, 38.95);
+  // 16 values: positions 0.85 and 16.15 lie outside: the smallest and largest value.
+  const Spread sixteen = spread_of({16, 3, 9, 1, 12, 5, 14, 7, 2, 10, 6, 15, 8, 11, 4, 13});
+  EXPECT_DOUBLE_EQ(sixteen.p05, 1.0);
+  EXPECT_DOUBLE_EQ(sixteen.p50, 8.5);
+  EXPECT_DOUBLE_EQ(sixteen.p95, 16.0);
   EXPECT_FALSE(spread_of({std::numeric_limits<double>::quiet_NaN()}).valid());
   const Spread one = spread_of({0.25});
   EXPECT_EQ(one.count, 1u);
@@ -55,6 +63,9 @@ TEST(Spread, TextShowsTheDigitsTheIntervalResolves) {
   EXPECT_EQ(format_with_spread(0.181, s, 16), "0.181 (0.176 … 0.186)");
   s.count = 12;
   EXPECT_EQ(format_with_spread(0.181, s, 16), "0.181 (0.176 … 0.186) (12 of 16)");
+  s.count = 7;  // fewer than half: no interval
+  EXPECT_EQ(format_with_spread(0.181, s, 16),
+            "0.181 (only 7 of 16 replicas gave a value: no spread)");
   // Metres shown in millimetres: a width of 0.06 mm, two significant digits of it.
   Spread r;
   r.p05 = 0.45991;
@@ -161,13 +172,14 @@ TEST(UncertaintyCalibration, IntervalsOfTheConicityAt3mmContainTheCleanValue) {
     std::filesystem::remove(rail);
   }
   EXPECT_GE(inside, 4) << "of 5 seeds; clean value " << truth;
-  // The replicas' spread against the seed-to-seed scatter of the nominal values: a Gaussian's
-  // 5–95 % width is 3.29 σ. Five seeds estimate σ to about ±35 %: a factor 2 either way.
+  // The replicas' spread against the seed-to-seed scatter of the nominal values. With 16
+  // replicas the interval is their range, whose expected width for a Gaussian is 3.53 σ. Five
+  // seeds estimate σ to about ±35 %: a factor 2 either way.
   const double mean = std::accumulate(nominal.begin(), nominal.end(), 0.0) / 5;
   double ss = 0;
   for (const double v : nominal) ss += (v - mean) * (v - mean);
   const double scatter = std::sqrt(ss / 4);
-  const double replica_sigma = std::accumulate(width.begin(), width.end(), 0.0) / 5 / 3.29;
+  const double replica_sigma = std::accumulate(width.begin(), width.end(), 0.0) / 5 / 3.53;
   std::cout << "replica sigma " << replica_sigma << ", seed-to-seed scatter " << scatter << '\n';
   EXPECT_GT(replica_sigma, scatter / 2) << "scatter " << scatter;
   EXPECT_LT(replica_sigma, scatter * 2) << "scatter " << scatter;
