@@ -160,6 +160,19 @@ ProfilePoints smoothed_points(const ProfilePoints& points, double smoothing_mm,
   return std::move(cleaned.points);
 }
 
+GlobalCheckOptions global_check(const ProfileNoise& wheel, const ProfileNoise& rail) {
+  double shortest = 0.0;
+  for (const double l : {wheel.smoothing_mm, rail.smoothing_mm})
+    if (l > 0 && (shortest == 0.0 || l < shortest)) shortest = l;
+  return GlobalCheckOptions::for_smoothing(shortest * 1e-3);
+}
+
+ContactFunctionOptions contact_options(const ProfileNoise& wheel, const ProfileNoise& rail) {
+  ContactFunctionOptions options;
+  options.global = global_check(wheel, rail);
+  return options;
+}
+
 ProfileNoise profile_noise(const ProfilePoints& points, const Options& o) {
   ProfileNoise n;
   const NoiseEstimate e = estimate_noise(points);
@@ -294,7 +307,9 @@ Result compute(const Options& o,
       });
     }
     functions = std::async(std::launch::async, [&res] {
-      return ContactFunctions(*res.track, res.contact).table(kTableHalfWidth, kTableStep, res.yaw);
+      return ContactFunctions(*res.track, res.contact,
+                              contact_options(res.wheel_noise, res.rail_noise))
+          .table(kTableHalfWidth, kTableStep, res.yaw);
     });
     en15302 = std::async(std::launch::async, [&res] {
       return independent_wheels_delta_r(*res.track, *res.track, kTableHalfWidth, 1e-4);
@@ -331,6 +346,7 @@ Result compute(const Options& o,
   IntegratorOptions io;
   io.relative_tolerance = o.rtol;
   io.record_trajectory = !o.out_dir.empty();
+  io.global = global_check(res.wheel_noise, res.rail_noise);  // default for generated profiles
   KinematicIntegrator integrator(res.geometry, io);
   std::vector<std::pair<AmplitudeKind, double>> amplitudes;
   for (const double a : o.amplitudes_mm) amplitudes.emplace_back(AmplitudeKind::kLateral, a * 1e-3);
@@ -371,7 +387,9 @@ Result compute(const Options& o,
   res.functions = functions.get();
   if (!poses.empty()) {
     const ContactFunctions cf =
-        res.track ? ContactFunctions(*res.track, res.contact) : ContactFunctions(res.geometry);
+        res.track ? ContactFunctions(*res.track, res.contact,
+                                     contact_options(res.wheel_noise, res.rail_noise))
+                  : ContactFunctions(res.geometry);
     for (std::size_t i = 0; i < poses.size(); ++i) {
       report("poses", i, poses.size());
       PoseResult pose;

@@ -139,6 +139,11 @@ TrackSetup track_setup(const Options& options);
 // The noise level of a profile and the smoothing it gets: --smoothing if given (>= 0), else 0
 // for a generated profile and the discrepancy principle for a measured one.
 ProfileNoise profile_noise(const ProfilePoints& points, const Options& options);
+// The competing-contact check for the profiles as smoothed: finer for a smoothed (measured)
+// profile, GlobalCheckOptions::for_smoothing at the shorter of the two wavelengths.
+GlobalCheckOptions global_check(const ProfileNoise& wheel, const ProfileNoise& rail);
+// The contact-function options with that check.
+ContactFunctionOptions contact_options(const ProfileNoise& wheel, const ProfileNoise& rail);
 // The points smoothed by the filter wavelength between the kinks the profile has (a flange-root
 // corner stays a corner; profile/smoothing.hpp); as given for smoothing_mm <= 0.
 ProfilePoints smoothed_points(const ProfilePoints& points, double smoothing_mm,

@@ -128,6 +128,7 @@ ReplicaNumbers replica_numbers(const Options& o, const Result& nominal, std::siz
   IntegratorOptions io;
   io.relative_tolerance = std::max(o.rtol, 1e-8);
   io.record_trajectory = false;
+  io.global = global_check(wheel_noise, rail_noise);
   KinematicIntegrator integrator(geometry, io);
   auto orbit = [&](double amplitude, AmplitudeKind kind) {
     const Orbit orbit = integrator.orbit(amplitude, kind);
@@ -140,7 +141,8 @@ ReplicaNumbers replica_numbers(const Options& o, const Result& nominal, std::siz
   // The contact-function jumps within 6 mm (the nominal table's step; its yaw law).
   try {
     const ContactFunctionTable table =
-        ContactFunctions(track, contact).table(kJumpRange, kReplicaTableStep, nominal.yaw);
+        ContactFunctions(track, contact, contact_options(wheel_noise, rail_noise))
+            .table(kJumpRange, kReplicaTableStep, nominal.yaw);
     for (const auto& j : table.jumps) {
       out.jumps.push_back(j.lateral);
       out.jump_sides.push_back(j.side);
