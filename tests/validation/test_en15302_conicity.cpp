@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "wheelset/en15302/conicity.hpp"
+#include "wheelset/en15302/delta_r.hpp"
 #include "wheelset/io/csv.hpp"
 #include "wheelset/track/track.hpp"
 

@@ -12,6 +12,7 @@
 
 #include "wheelset/io/csv.hpp"
 #include "wheelset/motion/integrator.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 // One namespace per file: the folder is compiled as one unity translation unit.
 namespace test_integrator_standard {

@@ -13,6 +13,7 @@
 #include "wheelset/io/csv.hpp"
 #include "wheelset/motion/taylor.hpp"
 #include "wheelset/motion/taylor_fit.hpp"
+#include "wheelset/track/centred_contact.hpp"
 
 // One namespace per file: the folder is compiled as one unity translation unit.
 namespace test_taylor_standard {
