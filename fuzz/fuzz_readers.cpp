@@ -86,7 +86,7 @@ void fuzz_any(const std::uint8_t* data, std::size_t size) {
                                       "f.wheel", "f.rail", "f.whe", "f.rai", "f",     "f.WHE"};
   ProfileFormatOptions options;
   if (flags & 1) options.kind = (flags & 2) ? ProfileKind::rail : ProfileKind::wheel;
-  if (flags & 4) options.side = ProfileSide::right;
+  if (flags & 4) options.side = Side::kRight;
   options.repair_zigzags = !(flags & 8);
   const char* name = names[(flags >> 4) % (sizeof names / sizeof names[0])];
   try {

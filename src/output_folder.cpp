@@ -76,9 +76,8 @@ void write_csv_tables(const fs::path& dir, const Result& res) {
     TextFile f(dir / (res.asymmetric ? "en15302_jumps.csv" : "jumps.csv"));
     f.line("y_mm,side,from_wheel_s_mm,to_wheel_s_mm,from_rail_y_mm,to_rail_y_mm");
     for (const auto& j : res.asymmetric ? res.en15302.jumps : res.functions.jumps)
-      f.line("{:.4f},{},{:.4f},{:.4f},{:.4f},{:.4f}", j.lateral * 1e3,
-             j.side == 0 ? "left" : "right", j.from_wheel_s * 1e3, j.to_wheel_s * 1e3,
-             j.from_rail_y * 1e3, j.to_rail_y * 1e3);
+      f.line("{:.4f},{},{:.4f},{:.4f},{:.4f},{:.4f}", j.lateral * 1e3, to_string(j.side),
+             j.from_wheel_s * 1e3, j.to_wheel_s * 1e3, j.from_rail_y * 1e3, j.to_rail_y * 1e3);
     f.close();
   }
   if (!res.en15302.points.empty()) {
@@ -168,6 +167,8 @@ std::array<plots::Series, 3> conicity_series(const std::vector<ConicityPoint>& t
 plots::Figure profile_figure(const Result& res) {
   plots::Panel pair, zoom;
   const auto& g = res.geometry;
+  constexpr Side kDrawn = Side::kRight;
+  constexpr std::size_t k = index(kDrawn);
   plots::Series wheel{"wheel (centred)", {}, {}}, rail{"rail", {}, {}};
   plots::Series on_wheel{
       "contact on the wheel, y = -10 ... 10 mm", {}, {}, plots::Series::Style::kPoints};
@@ -191,10 +192,10 @@ plots::Figure profile_figure(const Result& res) {
     }
     for (std::size_t i = 0; i < res.functions.points.size(); i += 100) {
       const auto& p = res.functions.points[i];
-      const double qw = t.taping_line() + p.wheel_s[1];
+      const double qw = t.taping_line() + p.wheel_s[k];
       on_wheel.x.push_back(qw * 1e3);
       on_wheel.y.push_back((axle - t.wheel_radius(qw)) * 1e3);
-      const double qr = g.rail[1].origin() + p.state.gamma(1);
+      const double qr = g.rail[k].origin() + p.state.gamma(kDrawn);
       on_rail.x.push_back(qr * 1e3);
       on_rail.y.push_back(r.value(qr) * 1e3);
     }
@@ -216,10 +217,10 @@ plots::Figure profile_figure(const Result& res) {
     }
     for (std::size_t i = 0; i < res.functions.points.size(); i += 100) {
       const auto& p = res.functions.points[i];
-      on_wheel.x.push_back(p.state.chi(1) * 1e3);
-      on_wheel.y.push_back(g.wheel[1].value(p.state.chi(1)) * 1e3);
-      on_rail.x.push_back(p.state.gamma(1) * 1e3);
-      on_rail.y.push_back(g.rail[1].value(p.state.gamma(1)) * 1e3);
+      on_wheel.x.push_back(p.state.chi(kDrawn) * 1e3);
+      on_wheel.y.push_back(g.wheel[k].value(p.state.chi(kDrawn)) * 1e3);
+      on_rail.x.push_back(p.state.gamma(kDrawn) * 1e3);
+      on_rail.y.push_back(g.rail[k].value(p.state.gamma(kDrawn)) * 1e3);
     }
     centred.x = {0.0};
     centred.y = {0.0};

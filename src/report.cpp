@@ -174,7 +174,7 @@ void print_asymmetric(const Result& res) {
   }
   for (const auto& j : res.en15302.jumps)
     fmt::print("  jump at y = {:+8.4f} mm  {} wheel: s {:+8.3f} -> {:+8.3f} mm\n", j.lateral * 1e3,
-               j.side == 0 ? "left " : "right", j.from_wheel_s * 1e3, j.to_wheel_s * 1e3);
+               j.side == Side::kLeft ? "left " : "right", j.from_wheel_s * 1e3, j.to_wheel_s * 1e3);
   fmt::print("\nEquivalent conicity (from the {})\n", res.conicity_source);
   print_conicity(res.conicity);
   if (!res.warnings.empty()) {
@@ -233,7 +233,7 @@ nlohmann::json backbone_json(const BackboneEntry& b) {
   nlohmann::json jumps_on_orbit = nlohmann::json::array();
   for (const auto& jp : o.jumps)
     jumps_on_orbit.push_back({{"time_rad", jp.time},
-                              {"side", jp.side == 0 ? "left" : "right"},
+                              {"side", jp.side == Side::kLeft ? "left" : "right"},
                               {"y_mm", -jp.lateral * 1e3},
                               {"fold", jp.fold}});
   auto value = [&](double v) { return o.ok ? number_or_null(v) : nlohmann::json(nullptr); };
@@ -289,7 +289,7 @@ void print_poses(const Result& res) {
     }
     for (const auto& j : pose.jumps)
       fmt::print("    (passed a jump at y = {:+.4f} mm, {} wheel)\n", j.lateral * 1e3,
-                 j.side == 0 ? "left" : "right");
+                 j.side == Side::kLeft ? "left" : "right");
   }
 }
 
@@ -320,7 +320,8 @@ nlohmann::json pose_json(const Result& res, const PoseResult& pose) {
   }
   nlohmann::json jumps = nlohmann::json::array();
   for (const auto& jp : pose.jumps)
-    jumps.push_back({{"y_mm", jp.lateral * 1e3}, {"side", jp.side == 0 ? "left" : "right"}});
+    jumps.push_back(
+        {{"y_mm", jp.lateral * 1e3}, {"side", jp.side == Side::kLeft ? "left" : "right"}});
   j["jumps_passed"] = jumps;
   return j;
 }
@@ -390,7 +391,7 @@ void print_text(const Options& o, const Result& res) {
       fmt::print(
           "  jump at y = {:+8.4f} mm  {} wheel: s {:+8.3f} -> {:+8.3f} mm, rail y {:+7.3f} "
           "-> {:+7.3f} mm\n",
-          j.lateral * 1e3, j.side == 0 ? "left " : "right", j.from_wheel_s * 1e3,
+          j.lateral * 1e3, j.side == Side::kLeft ? "left " : "right", j.from_wheel_s * 1e3,
           j.to_wheel_s * 1e3, j.from_rail_y * 1e3, j.to_rail_y * 1e3);
   const auto flange = std::find_if(t.points.begin(), t.points.end(),
                                    [](const auto& p) { return p.lateral > 0 && p.flange[1]; });
@@ -508,7 +509,7 @@ nlohmann::json to_json(const Options& o, const Result& res) {
     nlohmann::json en_jumps = nlohmann::json::array();
     for (const auto& jp : res.en15302.jumps)
       en_jumps.push_back({{"y_mm", jp.lateral * 1e3},
-                          {"side", jp.side == 0 ? "left" : "right"},
+                          {"side", jp.side == Side::kLeft ? "left" : "right"},
                           {"from_wheel_s_mm", jp.from_wheel_s * 1e3},
                           {"to_wheel_s_mm", jp.to_wheel_s * 1e3}});
     j["en15302_jumps"] = en_jumps;
@@ -562,7 +563,7 @@ nlohmann::json to_json(const Options& o, const Result& res) {
   nlohmann::json jumps = nlohmann::json::array();
   for (const auto& jp : res.functions.jumps)
     jumps.push_back({{"y_mm", jp.lateral * 1e3},
-                     {"side", jp.side == 0 ? "left" : "right"},
+                     {"side", jp.side == Side::kLeft ? "left" : "right"},
                      {"from_wheel_s_mm", jp.from_wheel_s * 1e3},
                      {"to_wheel_s_mm", jp.to_wheel_s * 1e3},
                      {"from_rail_y_mm", jp.from_rail_y * 1e3},

@@ -5,6 +5,7 @@
 
 #include "wheelset/error.hpp"
 #include "wheelset/scalar.hpp"
+#include "wheelset/side.hpp"
 
 #include "wheelset/profile/curve.hpp"
 #include "wheelset/profile/instrument.hpp"

@@ -22,15 +22,14 @@ inline Rates<double> least_squares_rates(const ContactGeometry& g, const Contact
   const Eigen::Vector3d yaw_axis(0.0, -st, ct), spin_axis(-sp, ct * cp, st * cp), e1(1.0, 0.0, 0.0);
   Eigen::Matrix<double, 6, 5> A;
   Eigen::Matrix<double, 6, 1> b;
-  for (int side = 0; side < 2; ++side) {
-    const double sigma = side == 0 ? 1.0 : -1.0;
-    const Eigen::Vector3d rho(
-        s.xi(side), sigma * (g.d + s.gamma(side)) - s.lateral(),
-        -g.r + g.rail[static_cast<std::size_t>(side)].value(s.gamma(side)) - s.vertical());
+  for (const Side side : kBothSides) {
+    const double sigma = lateral_sign(side);
+    const Eigen::Vector3d rho(s.xi(side), sigma * (g.d + s.gamma(side)) - s.lateral(),
+                              -g.r + g.rail[index(side)].value(s.gamma(side)) - s.vertical());
     const Eigen::Vector3d by_yaw = yaw_axis.cross(rho), by_roll = e1.cross(rho),
                           by_spin = spin_axis.cross(rho);
     for (int i = 0; i < 3; ++i) {
-      const int row = 3 * side + i;
+      const int row = 3 * static_cast<int>(index(side)) + i;
       for (int j = 0; j < 3; ++j) A(row, j) = i == j ? 1.0 : 0.0;  // ẋ, ẏ, ż
       A(row, 3) = by_yaw[i];
       A(row, 4) = by_roll[i];

@@ -96,13 +96,13 @@ TEST(Contact, GapCurvatureOnRequestMatchesSecondDifferences) {
   Eigen::Matrix<double, 10, 10> J;
   std::array<double, 2> curvature{};
   solver.evaluate(s, false, F, J, &curvature);
-  for (int side = 0; side < 2; ++side) {
-    const auto k = static_cast<std::size_t>(side);
+  for (const Side side : kBothSides) {
+    const auto k = index(side);
     EXPECT_NEAR(curvature[k], solver.gap_curvature(s, side), 1e-12 * std::abs(curvature[k]));
     const SideGap gap(solver.geometry(), s, side);
     const double h = 1e-5, chi = s.chi(side), delta = s.delta(side);
     const double fd = (gap(chi + h, delta) - 2 * gap(chi, delta) + gap(chi - h, delta)) / (h * h);
-    EXPECT_NEAR(curvature[k], fd, 1e-5 * std::abs(curvature[k])) << side;
+    EXPECT_NEAR(curvature[k], fd, 1e-5 * std::abs(curvature[k])) << index(side);
   }
 }
 
@@ -115,11 +115,11 @@ TEST(Contact, MirrorSymmetry) {
     ASSERT_TRUE(a.ok() && b.ok()) << to_string(a.status) << ", " << to_string(b.status);
     EXPECT_NEAR(b.lateral(), -a.lateral(), 1e-13);
     EXPECT_NEAR(b.vertical(), a.vertical(), 1e-13);
-    for (int side = 0; side < 2; ++side) {
-      EXPECT_NEAR(b.chi(side), a.chi(1 - side), 1e-13);
-      EXPECT_NEAR(b.delta(side), a.delta(1 - side), 1e-13);
-      EXPECT_NEAR(b.xi(side), a.xi(1 - side), 1e-13);
-      EXPECT_NEAR(b.gamma(side), a.gamma(1 - side), 1e-13);
+    for (const Side side : kBothSides) {
+      EXPECT_NEAR(b.chi(side), a.chi(opposite(side)), 1e-13);
+      EXPECT_NEAR(b.delta(side), a.delta(opposite(side)), 1e-13);
+      EXPECT_NEAR(b.xi(side), a.xi(opposite(side)), 1e-13);
+      EXPECT_NEAR(b.gamma(side), a.gamma(opposite(side)), 1e-13);
     }
   }
 }
@@ -166,15 +166,16 @@ TEST(Contact, ConeOnKnifeEdgeClosedForm) {
     const double c = std::cos(theta), sn = std::sin(theta);
     Eigen::Matrix2d A;
     Eigen::Vector2d b;
-    for (int side = 0; side < 2; ++side) {
-      const double sg = side == 0 ? 1.0 : -1.0;
+    for (const Side side : kBothSides) {
+      const double sg = lateral_sign(side);
       // χ from the first: χ (σc − h sn) = σd − y − σ d c − r sn  ⇒ χ = (k0 − y)/k1.
       const double k1 = sg * c - h * sn, k0 = sg * d - sg * d * c - r * sn;
       // second: sn σ d + sn σ χ − c r + c h χ + z + r = 0 ⇒ (sn σ + c h) χ + z = −sn σ d + c r − r.
       const double m = sg * sn + c * h, rhs = -sn * sg * d + c * r - r;
-      A(side, 0) = -m / k1;  // coefficient of y
-      A(side, 1) = 1.0;      // coefficient of z
-      b[side] = rhs - m * k0 / k1;
+      const auto row = static_cast<Eigen::Index>(index(side));
+      A(row, 0) = -m / k1;  // coefficient of y
+      A(row, 1) = 1.0;      // coefficient of z
+      b[row] = rhs - m * k0 / k1;
     }
     const Eigen::Vector2d yz = A.lu().solve(b);
     EXPECT_NEAR(s.lateral(), yz[0], 2e-9) << theta;  // knife approximated to O(1 µm)·angle

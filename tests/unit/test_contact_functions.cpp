@@ -35,10 +35,10 @@ Pair s1002_uic60(double inclination) {
 }
 
 // The smallest gap of side `side` over the whole wheel on a 1 µm grid, away from `exclude_chi`.
-double dense_min_gap(const ContactGeometry& g, const ContactState& s, int side, double exclude_chi,
+double dense_min_gap(const ContactGeometry& g, const ContactState& s, Side side, double exclude_chi,
                      double& where) {
   double best = INFINITY;
-  const auto& w = g.wheel[static_cast<std::size_t>(side)];
+  const auto& w = g.wheel[index(side)];
   for (double chi = w.lower(); chi <= w.upper(); chi += 1e-6) {
     if (std::abs(chi - exclude_chi) < 1e-3) continue;
     const double gap = wheel_rail_gap(g, s, side, chi, 0.0);
@@ -82,9 +82,9 @@ TEST_P(S1002Functions, SymmetricContinuousAndJumpsWhereTwoContactsTouch) {
     for (const auto& j : t.jumps)
       jump_between = jump_between || (j.lateral > t.points[k - 1].lateral - 1e-9 &&
                                       j.lateral < t.points[k].lateral + 1e-9);
-    for (int side = 0; side < 2; ++side) {
-      const double moved = std::abs(t.points[k].wheel_s[static_cast<std::size_t>(side)] -
-                                    t.points[k - 1].wheel_s[static_cast<std::size_t>(side)]);
+    for (const Side side : kBothSides) {
+      const double moved =
+          std::abs(t.points[k].wheel_s[index(side)] - t.points[k - 1].wheel_s[index(side)]);
       if (!jump_between) {
         EXPECT_LT(moved, 1e-3) << "y = " << t.points[k].lateral;
       }
@@ -99,7 +99,7 @@ TEST_P(S1002Functions, SymmetricContinuousAndJumpsWhereTwoContactsTouch) {
     const auto before = std::find_if(t.points.rbegin(), t.points.rend(),
                                      [&](const auto& p) { return p.lateral < j.lateral; });
     ASSERT_NE(before, t.points.rend());
-    const int side = j.side;
+    const Side side = j.side;
     const ContactState a =
         functions.solver().solve_at_lateral(-(j.lateral - 2e-6), 0.0, before->state);
     const ContactState b = functions.solver().solve_at_lateral(-(j.lateral + 2e-6), 0.0, a);
@@ -112,18 +112,18 @@ TEST_P(S1002Functions, SymmetricContinuousAndJumpsWhereTwoContactsTouch) {
       std::printf(
           "1:%g jump at y = %.4f mm (%s wheel): s %.3f -> %.3f mm; the old branch ends "
           "(fold); dense scan 2 um before: gap %.3g um\n",
-          n, j.lateral * 1e3, side == 0 ? "left" : "right", j.from_wheel_s * 1e3,
-          j.to_wheel_s * 1e3, gap_a * 1e6);
+          n, j.lateral * 1e3, to_string(side), j.from_wheel_s * 1e3, j.to_wheel_s * 1e3,
+          gap_a * 1e6);
       continue;
     }
     const double gap_b = dense_min_gap(g, b, side, b.chi(side), where_b);
     std::printf(
         "1:%g jump at y = %.4f mm (%s wheel): s %.3f -> %.3f mm; dense scan on the old "
         "branch: gap %.3g um 2 um before, %.3g um 2 um after (at s = %.3f mm)\n",
-        n, j.lateral * 1e3, side == 0 ? "left" : "right", j.from_wheel_s * 1e3, j.to_wheel_s * 1e3,
-        gap_a * 1e6, gap_b * 1e6, (g.wheel[side].origin() + where_b) * 1e3);
+        n, j.lateral * 1e3, to_string(side), j.from_wheel_s * 1e3, j.to_wheel_s * 1e3, gap_a * 1e6,
+        gap_b * 1e6, (g.wheel[index(side)].origin() + where_b) * 1e3);
     EXPECT_LT(gap_b, 0.0);
-    EXPECT_NEAR(g.wheel[side].origin() + where_b, j.to_wheel_s, 5e-5);
+    EXPECT_NEAR(g.wheel[index(side)].origin() + where_b, j.to_wheel_s, 5e-5);
   }
 }
 
@@ -194,10 +194,10 @@ TEST(ContactFunctionsLocal, ConeOnKnifeEdge) {
   for (const auto& p : t.points) {
     if (p.lateral == 0) continue;
     EXPECT_NEAR(p.delta_r / (2 * p.lateral), h / (1 - r * h / d), 1e-6 * h) << p.lateral;
-    for (int side = 0; side < 2; ++side) {
-      EXPECT_LT(std::abs(p.rail_y[static_cast<std::size_t>(side)]), 5e-7);  // on the edge
+    for (const Side side : kBothSides) {
+      EXPECT_LT(std::abs(p.rail_y[index(side)]), 5e-7);  // on the edge
       // Local coordinates: wheel_s is χ itself.
-      EXPECT_DOUBLE_EQ(p.wheel_s[static_cast<std::size_t>(side)], p.state.chi(side));
+      EXPECT_DOUBLE_EQ(p.wheel_s[index(side)], p.state.chi(side));
     }
   }
 }
@@ -234,9 +234,9 @@ TEST(ContactFunctionsFold, JumpHoppedByNewtonBetweenTablePointsIsReported) {
       jump_between = jump_between || (j.lateral > coarse.points[k - 1].lateral - 1e-9 &&
                                       j.lateral < coarse.points[k].lateral + 1e-9);
     if (jump_between) continue;
-    for (int side = 0; side < 2; ++side)
-      EXPECT_LT(std::abs(coarse.points[k].wheel_s[static_cast<std::size_t>(side)] -
-                         coarse.points[k - 1].wheel_s[static_cast<std::size_t>(side)]),
+    for (const Side side : kBothSides)
+      EXPECT_LT(std::abs(coarse.points[k].wheel_s[index(side)] -
+                         coarse.points[k - 1].wheel_s[index(side)]),
                 1e-3)
           << "y = " << coarse.points[k].lateral;
   }
@@ -268,12 +268,12 @@ TEST(ContactFunctionsLocal, ConeOnKnifeEdgeLeadUnderYawInClosedForm) {
     for (const auto& p : t.points) {
       const double psi = psi0 + law.per_metre * p.lateral;
       EXPECT_NEAR(p.yaw, psi, 1e-15) << p.lateral;
-      for (int side = 0; side < 2; ++side) {
-        const auto k = static_cast<std::size_t>(side);
-        const double sigma = side == 0 ? 1.0 : -1.0;
+      for (const Side side : kBothSides) {
+        const auto k = index(side);
+        const double sigma = lateral_sign(side);
         const double rho = r - h * p.wheel_s[k];  // local: wheel_s is χ
         const double lead = sigma * h * rho * std::sin(psi);
-        EXPECT_NEAR(p.lead[k], lead, 1e-12) << p.lateral << " side " << side;
+        EXPECT_NEAR(p.lead[k], lead, 1e-12) << p.lateral << " side " << index(side);
         EXPECT_NEAR(p.track_x[k], lead - sigma * (d + p.wheel_s[k]) * std::sin(psi), 1e-12);
         EXPECT_NEAR(p.rolling_radius[k], rho, 1e-12);
         // On the edge: y = ∓d (left at −d), at the edge's height.
@@ -300,10 +300,10 @@ TEST(ContactFunctionsLocal, ConeOnKnifeEdgeLeadUnderYawInClosedForm) {
 // minimum over the angular position δ on the wheel by golden section (under yaw the lowest point
 // of a wheel section is off the vertical plane through the axle: for the flange, by δ ≈
 // c_w' ψ, worth up to 0.1 mm of height, so the δ = 0 scan of dense_min_gap would miss it).
-double dense_min_gap_yawed(const ContactGeometry& g, const ContactState& s, int side,
+double dense_min_gap_yawed(const ContactGeometry& g, const ContactState& s, Side side,
                            double exclude_chi) {
   double best = INFINITY;
-  const auto& w = g.wheel[static_cast<std::size_t>(side)];
+  const auto& w = g.wheel[index(side)];
   const double phi = (std::sqrt(5.0) - 1) / 2;
   for (double chi = w.lower(); chi <= w.upper(); chi += 1e-6) {
     if (std::abs(chi - exclude_chi) < 1e-3) continue;

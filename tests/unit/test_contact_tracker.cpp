@@ -61,20 +61,20 @@ TEST(ContactTracker, FollowedMinimaAgreeWithTheGlobalCheckAlongFixedPoses) {
     const ContactState& s = poses[i];
     const std::array<double, 2> lowest = tracker.update(s);
     const auto reference = competing_contacts(g, s, global.fine());
-    for (int side = 0; side < 2; ++side) {
-      const auto& ref = reference[static_cast<std::size_t>(side)];
+    for (const Side side : kBothSides) {
+      const auto& ref = reference[index(side)];
       const double event = tracker.event_gap(s, side);
       // Never below the exhaustive minimum (beyond the polish tolerance).
       if (ref.found) {
-        EXPECT_GE(event, ref.gap - 1e-8) << "pose " << i << " side " << side;
+        EXPECT_GE(event, ref.gap - 1e-8) << "pose " << i << " side " << index(side);
       }
       // Below the tracking threshold (ContactTrackerOptions::track) the tracker must follow it.
       if (ref.found && ref.gap < 0.5 * ContactTrackerOptions{}.track) {
-        EXPECT_NEAR(event, ref.gap, 1e-8) << "pose " << i << " side " << side;
+        EXPECT_NEAR(event, ref.gap, 1e-8) << "pose " << i << " side " << index(side);
         ++compared;
       }
       penetrations_global += ref.found && ref.gap < -1e-9;
-      penetrations_tracker += lowest[static_cast<std::size_t>(side)] < -1e-9;
+      penetrations_tracker += lowest[index(side)] < -1e-9;
     }
   }
   EXPECT_GT(compared, 10);            // the sequence passes competing minima close to contact
@@ -96,10 +96,10 @@ TEST(ContactTracker, EveryStepConfigurationGivesTheSameEventGaps) {
   for (std::size_t i = 1; i < poses.size(); ++i) {
     bounded.update(poses[i]);
     reference.update(poses[i]);
-    for (int side = 0; side < 2; ++side) {
+    for (const Side side : kBothSides) {
       const double a = bounded.event_gap(poses[i], side), b = reference.event_gap(poses[i], side);
       if (std::min(a, b) < 1e-4) {
-        EXPECT_NEAR(a, b, 1e-9) << "pose " << i << " side " << side;
+        EXPECT_NEAR(a, b, 1e-9) << "pose " << i << " side " << index(side);
       }
     }
   }

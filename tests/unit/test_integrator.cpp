@@ -231,22 +231,22 @@ TEST(Integrator, FoldFunctionIsTheCurvatureOfTheCircleMinimumGap) {
     const ContactTracker tracker(g, GlobalCheckOptions{});
     ContactState s = solver.solve_at_lateral(2e-3, 0.0);
     ASSERT_TRUE(s.ok());
-    for (int side = 0; side < 2; ++side)
+    for (const Side side : kBothSides)
       EXPECT_NEAR(tracker.fold_function(s, side), solver.gap_curvature(s, side),
                   1e-9 * std::abs(solver.gap_curvature(s, side)));
     s = solver.solve_at_lateral(2e-3, 2e-2, s);
     ASSERT_TRUE(s.ok());
-    for (int side = 0; side < 2; ++side) {
+    for (const Side side : kBothSides) {
       const SideGap gap(g, s, side);
       const double h = 2e-4, c = s.chi(side), d = s.delta(side);
       const double second =
           (gap.circle(c + h, d).first - 2 * gap.circle(c, d).first + gap.circle(c - h, d).first) /
           (h * h);
       const double fold = tracker.fold_function(s, side);
-      EXPECT_NEAR(fold / second, 1.0, 1e-5) << side;
+      EXPECT_NEAR(fold / second, 1.0, 1e-5) << index(side);
       // The coupling is real at this yaw: G_χχ alone differs.
-      std::printf("side %d: fold function %.6f, circle-minimum curvature %.6f, G_chichi %.6f\n",
-                  side, fold, second, solver.gap_curvature(s, side));
+      std::printf("side %zu: fold function %.6f, circle-minimum curvature %.6f, G_chichi %.6f\n",
+                  index(side), fold, second, solver.gap_curvature(s, side));
     }
   }
 }

@@ -421,7 +421,7 @@ TEST(VampireReader, WheelFourColumnsTreadDatum) {
   EXPECT_TRUE(has_note(r, "ignored: the single number 129 (line 5)"));
 
   ProfileFormatOptions options;
-  options.side = ProfileSide::right;
+  options.side = Side::kRight;
   const ProfileReadReport right = parse_profile_any(text, "w.whe", options);
   for (std::size_t i = 0; i < right.points.size(); ++i)
     EXPECT_NEAR(right.points.vertical[i], (wheel_f(right.points.lateral[i] * 1e3) + 0.25) * 1e-3,

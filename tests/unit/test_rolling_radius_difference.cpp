@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 // One namespace per file: the folder is compiled as one unity translation unit.
 namespace test_rolling_radius_difference {
@@ -126,8 +127,8 @@ TEST(DeltaR, JumpBetweenTwoCrownsLocated) {
   ASSERT_EQ(table.jumps.size(), 2u);
   const ContactJump& right = table.jumps[0];
   const ContactJump& left = table.jumps[1];
-  EXPECT_EQ(right.side, 1);
-  EXPECT_EQ(left.side, 0);
+  EXPECT_EQ(right.side, Side::kRight);
+  EXPECT_EQ(left.side, Side::kLeft);
   EXPECT_NEAR(right.lateral, -s0, 1e-8);
   EXPECT_NEAR(left.lateral, s0, 1e-8);
   // The right wheel moves outward with y: its contact leaves the outer crown for the inner one;
@@ -137,12 +138,12 @@ TEST(DeltaR, JumpBetweenTwoCrownsLocated) {
   // The competing crown's gap grows from zero at the jump: F' = ±a/Rw at the two crowns, so
   // about 2a/Rw · |y ∓ s0|.
   for (const DeltaRPoint& p : table.points) {
-    for (int side = 0; side < 2; ++side) {
-      const double distance = std::abs(p.y - (side == 1 ? -s0 : s0));
+    for (const Side side : kBothSides) {
+      const double distance = std::abs(p.y - (side == Side::kRight ? -s0 : s0));
       const double gap = p.side(side).competing_gap;
       ASSERT_TRUE(std::isfinite(gap));
       EXPECT_NEAR(gap, 2 * a / rw * distance, 0.1 * 2 * a / rw * distance + 1e-9)
-          << "side " << side << ", y = " << p.y;
+          << "side " << index(side) << ", y = " << p.y;
     }
   }
 }
@@ -153,7 +154,7 @@ TEST(DeltaR, FlangeContactFlagged) {
   const Track track(ProfileCurve(Line{0.0, -h}, -0.07, 0.06, "steep cone"),
                     ProfileCurve(CircularArc{0.0, -0.01, -0.01}, -0.0099, 0.0099, "small crown"),
                     analytic_setup());
-  const SideContact c = independent_wheel_contact(track, 1, 0.0);
+  const SideContact c = independent_wheel_contact(track, Side::kRight, 0.0);
   EXPECT_NEAR(c.contact_angle, std::atan(h), 1e-9);
   EXPECT_TRUE(c.flange_contact);
 }
@@ -172,7 +173,7 @@ TEST(DeltaR, NoContactIsAnInputError) {
   // A cone steeper than the crown ever gets: the smallest gap sits at the end of the rail.
   const Track steep(ProfileCurve(Line{0.0, -0.2}, -0.07, 0.06, "cone"), crown(), analytic_setup());
   try {
-    independent_wheel_contact(steep, 1, 0.001);
+    independent_wheel_contact(steep, Side::kRight, 0.001);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     const std::string m = e.what();
@@ -180,7 +181,8 @@ TEST(DeltaR, NoContactIsAnInputError) {
     EXPECT_NE(m.find("end of the profiles' common range"), std::string::npos) << m;
   }
   EXPECT_THROW(independent_wheels_delta_r(track, track, 0.005, 0.0), InputError);
-  EXPECT_THROW(independent_wheel_contact(track, 2, 0.0), InputError);
+  // A side other than left or right cannot be passed: Side is an enum class, not an int.
+  static_assert(!std::is_convertible_v<int, Side>);
 }
 
 }  // namespace

@@ -92,11 +92,11 @@ void compare_with_reference(const std::string& rail_file) {
   const DeltaRTable tb = independent_wheels_delta_r(bench, bench, y_max, step);
   const DeltaRTable tr = independent_wheels_delta_r(ref, ref, y_max, step);
   for (const auto& j : tb.jumps)
-    std::printf("  jump (benchmark): y = %.4f mm, side %d, s %.3f -> %.3f mm\n", j.lateral * 1e3,
-                j.side, j.from_wheel_s * 1e3, j.to_wheel_s * 1e3);
+    std::printf("  jump (benchmark): y = %.4f mm, side %zu, s %.3f -> %.3f mm\n", j.lateral * 1e3,
+                index(j.side), j.from_wheel_s * 1e3, j.to_wheel_s * 1e3);
   for (const auto& j : tr.jumps)
-    std::printf("  jump (generated): y = %.4f mm, side %d, s %.3f -> %.3f mm\n", j.lateral * 1e3,
-                j.side, j.from_wheel_s * 1e3, j.to_wheel_s * 1e3);
+    std::printf("  jump (generated): y = %.4f mm, side %zu, s %.3f -> %.3f mm\n", j.lateral * 1e3,
+                index(j.side), j.from_wheel_s * 1e3, j.to_wheel_s * 1e3);
   ASSERT_EQ(tb.points.size(), tr.points.size());
   double worst = 0.0, worst_y = 0.0;
   int excluded = 0;

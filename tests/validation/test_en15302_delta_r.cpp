@@ -182,7 +182,7 @@ TEST_P(En15302DeltaR, MatchesReferenceTable) {
   std::vector<double> ours, ours_visible;
   for (const ContactJump& j : table.jumps) {
     ours.push_back(j.lateral);
-    const ProfileCurve& wheel = tracks[static_cast<std::size_t>(j.side)]->wheel_profile();
+    const ProfileCurve& wheel = tracks[index(j.side)]->wheel_profile();
     // Changes Δr by more than 0.05 mm inside the table's range: must show in the table.
     if (std::abs(wheel.value(j.to_wheel_s) - wheel.value(j.from_wheel_s)) > 5e-5 &&
         j.lateral > c.first * kStep && j.lateral < c.last * kStep)
@@ -225,14 +225,14 @@ TEST_P(En15302DeltaR, MatchesReferenceTable) {
       med * 1e3, worst * 1e3, worst_y * 1e3, c.median_tolerance * 1e3, mm_list(ours).c_str(),
       c.reference_jumps ? mm_list(theirs).c_str() : " (staircase of the interpolation, not used)");
   for (const ContactJump& j : table.jumps)
-    std::printf("     %s wheel at y = %+.4f mm: s %.3f -> %.3f mm\n", j.side ? "right" : "left",
+    std::printf("     %s wheel at y = %+.4f mm: s %.3f -> %.3f mm\n", to_string(j.side),
                 j.lateral * 1e3, j.from_wheel_s * 1e3, j.to_wheel_s * 1e3);
   EXPECT_GT(errors.size(), ref.size() / 2);
   EXPECT_LE(med, c.median_tolerance) << c.name;
 
   // Flange contact is flagged once the contact angle passes 60°; the tables end in the flange.
   for (const DeltaRPoint& p : table.points)
-    for (int side = 0; side < 2; ++side)
+    for (const Side side : kBothSides)
       EXPECT_EQ(p.side(side).flange_contact, p.side(side).contact_angle > std::acos(0.5));
 }
 
@@ -271,14 +271,14 @@ TEST_P(En15302ReferenceGrid, Reproduced) {
   for (int k = c.first; k <= c.last; ++k) {
     const double y = k * kStep;
     double dr = 0.0;
-    for (int side = 0; side < 2; ++side) {
-      const Track& t = *tracks[static_cast<std::size_t>(side)];
-      const double u = side == 1 ? y : -y;
+    for (const Side side : kBothSides) {
+      const Track& t = *tracks[index(side)];
+      const double u = side == Side::kRight ? y : -y;
       const GridContact g = grid_contact(t, u);
-      dr += side == 1 ? g.radius : -g.radius;
+      dr += side == Side::kRight ? g.radius : -g.radius;
       const SideContact ours = independent_wheel_contact(t, side, y);
       const double our_gap = -t.wheel_radius(ours.lateral - u) - t.rail().value(ours.lateral);
-      EXPECT_LE(our_gap, g.gap + 1e-12) << c.name << " side " << side << " y = " << y * 1e3;
+      EXPECT_LE(our_gap, g.gap + 1e-12) << c.name << " side " << index(side) << " y = " << y * 1e3;
     }
     const double e = std::abs(dr - data.ref[static_cast<std::size_t>(k - c.first)]);
     errors.push_back(e);

@@ -24,7 +24,7 @@ using namespace wheelset;
 struct Problem {
   const ContactGeometry* g;
   const ContactState* s;
-  int side;
+  Side side;
 };
 
 double objective(unsigned, const double* x, double*, void* data) {
@@ -35,9 +35,9 @@ double objective(unsigned, const double* x, double*, void* data) {
 
 // The lowest gap anywhere on the wheel surface of `side` (DIRECT-L over (χ, δ), then BOBYQA);
 // `where` receives χ.
-double nlopt_min_gap(const ContactGeometry& g, const ContactState& s, int side, double& where) {
+double nlopt_min_gap(const ContactGeometry& g, const ContactState& s, Side side, double& where) {
   Problem p{&g, &s, side};
-  const auto& w = g.wheel[static_cast<std::size_t>(side)];
+  const auto& w = g.wheel[index(side)];
   const std::vector<double> lower{w.lower(), s.delta(side) - 0.05},
       upper{w.upper(), s.delta(side) + 0.05};
   nlopt::opt global(nlopt::GN_DIRECT_L, 2);
@@ -79,10 +79,11 @@ TEST(GlobalCheck, NloptFindsNoPenetrationInTablesAndFindsItPastJumps) {
     const ContactFunctionTable t = functions.table(0.007, 1e-5, yaw);
     ASSERT_TRUE(t.stopped.empty()) << t.stopped;
     for (std::size_t k = 0; k < t.points.size(); k += 50) {
-      for (int side = 0; side < 2; ++side) {
+      for (const Side side : kBothSides) {
         double where = 0;
         const double gap = nlopt_min_gap(g, t.points[k].state, side, where);
-        EXPECT_GT(gap, -1e-9) << "yaw " << yaw << " y " << t.points[k].lateral << " side " << side;
+        EXPECT_GT(gap, -1e-9) << "yaw " << yaw << " y " << t.points[k].lateral << " side "
+                              << index(side);
       }
     }
     for (const auto& j : t.jumps) {
@@ -97,10 +98,10 @@ TEST(GlobalCheck, NloptFindsNoPenetrationInTablesAndFindsItPastJumps) {
       std::printf(
           "yaw %.3f jump at %.4f mm: NLopt on the old branch 3 um past: gap %.3g um at "
           "s = %.3f mm (table: to s = %.3f mm)\n",
-          yaw, j.lateral * 1e3, gap * 1e6,
-          (g.wheel[static_cast<std::size_t>(j.side)].origin() + where) * 1e3, j.to_wheel_s * 1e3);
+          yaw, j.lateral * 1e3, gap * 1e6, (g.wheel[index(j.side)].origin() + where) * 1e3,
+          j.to_wheel_s * 1e3);
       EXPECT_LT(gap, 0.0);
-      EXPECT_NEAR(g.wheel[static_cast<std::size_t>(j.side)].origin() + where, j.to_wheel_s, 1e-4);
+      EXPECT_NEAR(g.wheel[index(j.side)].origin() + where, j.to_wheel_s, 1e-4);
     }
   }
 }

@@ -50,9 +50,9 @@ GlobalCheckResult lowest_competing_gap(const KinematicIntegrator& it, const Orbi
       g.roll = p.roll;
       g.X[kLateral] = p.y;
       g.X[kVertical] = p.z;
-      for (int side = 0; side < 2; ++side) {
-        g.X[kChi + side] = p.chi[static_cast<std::size_t>(side)];
-        g.X[kGamma + side] = p.gamma[static_cast<std::size_t>(side)];
+      for (const Side side : kBothSides) {
+        g.X[slot(kChi, side)] = p.chi[index(side)];
+        g.X[slot(kGamma, side)] = p.gamma[index(side)];
       }
       return g;
     }());
@@ -76,8 +76,9 @@ TEST(IntegratorStandard, S1002OrbitsCloseThroughTheJumps) {
                 o.frequency_ratio, o.wavelength, o.equivalent_conicity, o.yaw_amplitude * 1e3,
                 o.jumps.size(), o.closure_error);
     for (const OrbitJump& j : o.jumps)
-      std::printf("      jump t = %.6f side %d at y = %+.6f mm, psi = %+.4e: chi %.3f -> %.3f mm\n",
-                  j.time, j.side, j.lateral * 1e3, j.yaw, j.from_chi * 1e3, j.to_chi * 1e3);
+      std::printf(
+          "      jump t = %.6f side %zu at y = %+.6f mm, psi = %+.4e: chi %.3f -> %.3f mm\n",
+          j.time, index(j.side), j.lateral * 1e3, j.yaw, j.from_chi * 1e3, j.to_chi * 1e3);
     EXPECT_LT(o.closure_error, 1e-8) << a_mm;
     EXPECT_LT(o.closure_lateral, 1e-8) << a_mm;
     EXPECT_EQ(o.missed_jumps, 0);
@@ -187,13 +188,13 @@ TEST(IntegratorStandard, TrackedMinimaAgreeWithTheGlobalCheck) {
       ASSERT_TRUE(s.ok()) << a_mm;
       tracker.reset(s);
       const auto cc = competing_contacts(it.geometry(), s, GlobalCheckOptions{}.fine());
-      for (int side = 0; side < 2; ++side) {
+      for (const Side side : kBothSides) {
         const TrackedMinimum m = tracker.lowest(s, side);
-        const CompetingContact& c = cc[static_cast<std::size_t>(side)];
+        const CompetingContact& c = cc[index(side)];
         if (!m.found || m.gap > 5e-5) continue;  // followed only when near contact
         ASSERT_TRUE(c.found);
-        EXPECT_NEAR(m.gap, c.gap, 2e-9) << a_mm << " mm, yaw " << yaw << ", side " << side;
-        EXPECT_NEAR(m.chi, c.chi, 2e-5) << a_mm << " mm, yaw " << yaw << ", side " << side;
+        EXPECT_NEAR(m.gap, c.gap, 2e-9) << a_mm << " mm, yaw " << yaw << ", side " << index(side);
+        EXPECT_NEAR(m.chi, c.chi, 2e-5) << a_mm << " mm, yaw " << yaw << ", side " << index(side);
         ++compared;
       }
     }

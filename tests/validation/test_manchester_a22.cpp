@@ -105,12 +105,12 @@ TEST(ManchesterA22, BothWheelsAgainstContactWithinThePatch) {
   ASSERT_TRUE(t.stopped.empty()) << t.stopped;
   for (const auto& j : t.jumps)
     std::printf("rigid jump at y = %+.4f mm (%s wheel), s %.3f -> %.3f mm\n", j.lateral * 1e3,
-                j.side == 0 ? "left" : "right", j.from_wheel_s * 1e3, j.to_wheel_s * 1e3);
+                to_string(j.side), j.from_wheel_s * 1e3, j.to_wheel_s * 1e3);
   int compared = 0;
-  for (int side = 0; side < 2; ++side) {
-    const auto k = static_cast<std::size_t>(side);
-    for (const auto& ref : side == 0 ? std::span<const ContactReference>(kLeft)
-                                     : std::span<const ContactReference>(kRight)) {
+  for (const Side side : kBothSides) {
+    const auto k = index(side);
+    for (const auto& ref : side == Side::kLeft ? std::span<const ContactReference>(kLeft)
+                                               : std::span<const ContactReference>(kRight)) {
       const double y = ref.y_mm * 1e-3;
       // Our yaw law is CONTACT's with the sign turned.
       EXPECT_NEAR(a22.at(y), -ref.yaw_contact_rad, 1e-12);
@@ -123,15 +123,16 @@ TEST(ManchesterA22, BothWheelsAgainstContactWithinThePatch) {
       std::printf(
           "%s y %.1f mm: roll %+.4e / %+.4e rad; x %.4f / %.4f mm; y %.4f / %.4f mm; lead %.4f / "
           "%.4f mm; competing gap %.4f mm%s\n",
-          side == 0 ? "left " : "right", ref.y_mm, p->roll, ref.roll_rad, p->track_x[k] * 1e3,
-          ref.xcp_tr_mm, p->track_y[k] * 1e3, ref.ycp_tr_mm, p->lead[k] * 1e3, ref.xcp_w_mm,
-          p->competing_gap[k] * 1e3, spans_jump ? "  (patch spans a jump: skipped)" : "");
+          side == Side::kLeft ? "left " : "right", ref.y_mm, p->roll, ref.roll_rad,
+          p->track_x[k] * 1e3, ref.xcp_tr_mm, p->track_y[k] * 1e3, ref.ycp_tr_mm, p->lead[k] * 1e3,
+          ref.xcp_w_mm, p->competing_gap[k] * 1e3,
+          spans_jump ? "  (patch spans a jump: skipped)" : "");
       if (spans_jump) continue;
       ++compared;
       EXPECT_NEAR(p->roll, ref.roll_rad, 4e-6) << ref.y_mm;
-      EXPECT_NEAR(p->track_x[k] * 1e3, ref.xcp_tr_mm, 0.02) << side << " " << ref.y_mm;
-      EXPECT_NEAR(p->lead[k] * 1e3, ref.xcp_w_mm, 0.01) << side << " " << ref.y_mm;
-      EXPECT_NEAR(p->track_y[k] * 1e3, ref.ycp_tr_mm, 0.5) << side << " " << ref.y_mm;
+      EXPECT_NEAR(p->track_x[k] * 1e3, ref.xcp_tr_mm, 0.02) << index(side) << " " << ref.y_mm;
+      EXPECT_NEAR(p->lead[k] * 1e3, ref.xcp_w_mm, 0.01) << index(side) << " " << ref.y_mm;
+      EXPECT_NEAR(p->track_y[k] * 1e3, ref.ycp_tr_mm, 0.5) << index(side) << " " << ref.y_mm;
     }
   }
   EXPECT_EQ(compared, 17);  // 9 left, 8 right

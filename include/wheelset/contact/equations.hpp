@@ -26,19 +26,19 @@ Vector10<T> contact_residual(const ContactGeometry& g, const T& psi, const T& th
   using std::cos;
   using std::sin;
   const detail::PoseFrame<T> pose(psi, theta, X[kLateral], X[kVertical]);
-  for (int side = 0; side < 2; ++side) {
-    const double sigma = side == 0 ? 1.0 : -1.0;
-    const T& chi = X[kChi + side];
-    const T& delta = X[kDelta + side];
-    const T& xi = X[kXi + side];
-    const T& gamma = X[kGamma + side];
-    const LocalProfile& w = g.wheel[static_cast<std::size_t>(side)];
-    const LocalProfile& rl = g.rail[static_cast<std::size_t>(side)];
+  for (const Side side : kBothSides) {
+    const double sigma = lateral_sign(side);
+    const T& chi = X[slot(kChi, side)];
+    const T& delta = X[slot(kDelta, side)];
+    const T& xi = X[slot(kXi, side)];
+    const T& gamma = X[slot(kGamma, side)];
+    const LocalProfile& w = g.wheel[index(side)];
+    const LocalProfile& rl = g.rail[index(side)];
     const T a = T(-g.r) + w.value(chi);
     const T cd = cos(delta), sd = sin(delta);
     // The wheel point p̃ in the track frame (eq. 2).
     const auto wp = pose.map(a * sd, T(sigma) * (T(g.d) + chi), a * cd);
-    const int row = 5 * side;
+    const int row = residual_row(side);
     F[row + 0] = wp[0] - xi;
     F[row + 1] = wp[1] - T(sigma) * (T(g.d) + gamma);
     F[row + 2] = wp[2] - (T(-g.r) + rl.value(gamma));

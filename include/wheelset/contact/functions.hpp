@@ -9,14 +9,15 @@
 // reported, and the table continues on the new branch. No penetrating state enters the table.
 //
 // Practitioner convention (EN 15302): `lateral` is the displacement toward the RIGHT rail
-// (−e2 in the paper's frame), Δr = r_right − r_left; side 0 is the left wheel (the paper's "+"
-// side, +e2), side 1 the right wheel.
+// (−e2 in the paper's frame), Δr = r_right − r_left; per-side arrays are indexed by index(Side),
+// left first (wheelset/side.hpp).
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,7 @@ struct ContactFunctionPoint {
   double yaw = 0.0;                        // ψ [rad]
   double roll = 0.0;                       // ϑ [rad] (paper's sign: about e1)
   double vertical = 0.0;                   // z of the wheelset centre [m]
-  std::array<double, 2> rolling_radius{};  // [m], 0 left, 1 right
+  std::array<double, 2> rolling_radius{};  // [m], by index(Side)
   std::array<double, 2> contact_angle{};   // atan of the rail slope at the contact [rad]
   std::array<double, 2> wheel_s{};         // contact on the wheel, s from the taping line [m]
   std::array<double, 2> rail_y{};          // contact on the rail head, rail coordinates [m]
@@ -161,15 +162,15 @@ class ContactFunctions {
     p.vertical = s.vertical();
     p.residual = s.residual;
     p.state = s;
-    for (int side = 0; side < 2; ++side) {
-      const auto k = static_cast<std::size_t>(side);
+    for (const Side side : kBothSides) {
+      const std::size_t k = index(side);
       p.rolling_radius[k] = g.r - g.wheel[k].value(s.chi(side));
       p.contact_angle[k] = std::atan(g.rail[k].derivative(s.gamma(side), 1));
       p.wheel_s[k] = wheel_s(side, s.chi(side));
       const auto rail = rail_yz(side, s.gamma(side));
       p.rail_y[k] = rail[0];
       p.rail_z[k] = rail[1];
-      const double sigma = side == 0 ? 1.0 : -1.0;
+      const double sigma = lateral_sign(side);
       p.track_x[k] = s.xi(side);
       p.track_y[k] = -sigma * (g.d + s.gamma(side));
       p.track_z[k] = g.rail[k].value(s.gamma(side));
@@ -184,12 +185,12 @@ class ContactFunctions {
   }
 
  private:
-  double wheel_s(int side, double chi) const {
-    return solver_.geometry().wheel[static_cast<std::size_t>(side)].origin() + chi;
+  double wheel_s(Side side, double chi) const {
+    return solver_.geometry().wheel[index(side)].origin() + chi;
   }
-  double rail_y(int side, double gamma) const { return rail_yz(side, gamma)[0]; }
-  std::array<double, 2> rail_yz(int side, double gamma) const {
-    const auto& rail = solver_.geometry().rail[static_cast<std::size_t>(side)];
+  double rail_y(Side side, double gamma) const { return rail_yz(side, gamma)[0]; }
+  std::array<double, 2> rail_yz(Side side, double gamma) const {
+    const auto& rail = solver_.geometry().rail[index(side)];
     if (track_ == nullptr) return {gamma, rail.value(gamma)};
     const double q = rail.origin() + gamma;
     return track_->to_rail_coordinates(q, track_->rail().value(q));
@@ -225,16 +226,12 @@ class ContactFunctions {
     for (int round = 0; round < 4; ++round) {
       const ContactState trial = solver_.solve_at_lateral(-lateral, yaw.at(lateral), state);
       std::array<CompetingContact, 2> cc{};
-      int side = -1;
+      std::optional<Side> side;
       if (trial.ok()) {
         cc = competing_contacts(g, trial, options_.global);
-        for (int sd = 0; sd < 2; ++sd) {
-          const double gap = cc[static_cast<std::size_t>(sd)].gap;
-          if (gap < -options_.penetration_tolerance &&
-              (side < 0 || gap < cc[static_cast<std::size_t>(side)].gap))
-            side = sd;
-        }
-        if (side < 0) {
+        side = lowest_side(
+            cc, [&](const CompetingContact& c) { return c.gap < -options_.penetration_tolerance; });
+        if (!side) {
           if (!hopped_a_fold(state, check, trial, lateral, yaw, jumps)) {
             state = trial;
             check = cc;
@@ -245,20 +242,17 @@ class ContactFunctions {
         // Possibly a fold: the side whose competing contact is nearest at the last good state
         // (fine scan: near a fold the target is a shallow dent beside the contact's valley).
         const auto before = competing_contacts(g, state, options_.global.fine());
-        for (int sd = 0; sd < 2; ++sd)
-          if (before[static_cast<std::size_t>(sd)].found &&
-              before[static_cast<std::size_t>(sd)].gap < 1e-4 &&
-              (side < 0 || before[static_cast<std::size_t>(sd)].gap <
-                               before[static_cast<std::size_t>(side)].gap))
-            side = sd;
-        if (side < 0) {
+        side =
+            lowest_side(before, [](const CompetingContact& c) { return c.found && c.gap < 1e-4; });
+        if (!side) {
           why = "no contact beyond y = " + std::to_string(-state.lateral() * 1e3) + " mm (" +
                 to_string(trial.status) + ")";
           return false;
         }
       }
       // Bisection between the last good state (lo) and `lateral` (hi, past the jump).
-      const auto k = static_cast<std::size_t>(side);
+      const Side jumping = *side;
+      const std::size_t k = index(jumping);
       double lo = -state.lateral(), hi = lateral;
       ContactState at_lo = state;
       while (std::abs(hi - lo) > options_.jump_resolution) {
@@ -272,7 +266,7 @@ class ContactFunctions {
       const CompetingContact target = competing_contacts(g, at_lo, options_.global.fine())[k];
       ContactState switched;
       if (target.found) {
-        const ContactState guess = jump_guess(g, at_lo, side, target);
+        const ContactState guess = jump_guess(g, at_lo, jumping, target);
         switched = solver_.solve_at_lateral(-hi, yaw.at(hi), guess);
         // Just past a fold the new branch can be hard to reach from the old pose: try a little
         // further along.
@@ -288,11 +282,11 @@ class ContactFunctions {
       }
       // A contact point that moved less than min_jump across the bisection interval slid steeply
       // (Newton lost it from the warm start, not a discontinuity): continue without a jump.
-      if (std::abs(switched.chi(side) - at_lo.chi(side)) < options_.min_jump) {
+      if (std::abs(switched.chi(jumping) - at_lo.chi(jumping)) < options_.min_jump) {
         state = switched;
         continue;
       }
-      jumps.push_back(make_jump(0.5 * (lo + hi), side, at_lo, switched));
+      jumps.push_back(make_jump(0.5 * (lo + hi), jumping, at_lo, switched));
       state = switched;  // continue from the new branch toward `lateral`
     }
     why = "more than 4 contact jumps within one step at y = " + std::to_string(lateral * 1e3) +
@@ -301,7 +295,7 @@ class ContactFunctions {
   }
 
   // The jump of `side` at `lateral` from the contact `from` to `to`.
-  ContactJump make_jump(double lateral, int side, const ContactState& from,
+  ContactJump make_jump(double lateral, Side side, const ContactState& from,
                         const ContactState& to) const {
     ContactJump jump;
     jump.lateral = lateral;
@@ -323,10 +317,11 @@ class ContactFunctions {
   bool hopped_a_fold(ContactState& state, std::array<CompetingContact, 2>& check,
                      const ContactState& trial, double lateral, const YawLaw& yaw,
                      std::vector<ContactJump>& jumps) const {
-    int side = -1;
-    for (int sd = 0; sd < 2; ++sd)
-      if (std::abs(trial.chi(sd) - state.chi(sd)) >= options_.min_jump) side = sd;
-    if (side < 0) return false;
+    std::optional<Side> moved;  // the right side if both moved
+    for (const Side sd : kBothSides)
+      if (std::abs(trial.chi(sd) - state.chi(sd)) >= options_.min_jump) moved = sd;
+    if (!moved) return false;
+    const Side side = *moved;
     double lo = -state.lateral(), hi = lateral;
     ContactState at_lo = state, at_hi = trial;
     // Finer than jump_resolution: next to a fold the contact slides as √(y_fold − y), fast

@@ -2,9 +2,10 @@
 // the local profile functions c_w(χ), c_r(γ) of each side, and the layout of the unknowns X.
 //
 // Unknowns X = (y, z, χ+, χ−, δ+, δ−, ξ+, ξ−, γ+, γ−) (the paper's order) for given yaw ψ and
-// roll ϑ; x and the spin φ are absorbed into ξ and δ (R2(φ) turns δ into δ + φ). Side index 0 is
-// the "+" side at +e2 (the left rail looking forward), 1 the "−" side. Names: the paper's ϑ
-// ("pitch") is the railway roll angle, ψ the yaw; the API calls them roll and yaw. Units: SI.
+// roll ϑ; x and the spin φ are absorbed into ξ and δ (R2(φ) turns δ into δ + φ). The "+" side is
+// Side::kLeft, the "−" side Side::kRight (the sign convention: wheelset/side.hpp). Names: the
+// paper's ϑ ("pitch") is the railway roll angle, ψ the yaw; the API calls them roll and yaw.
+// Units: SI.
 // A geometry from real profiles placed on a track: symmetric_geometry() in
 // track/centred_contact.hpp.
 #pragma once
@@ -13,6 +14,7 @@
 #include <array>
 
 #include "wheelset/profile/curve.hpp"
+#include "wheelset/side.hpp"
 
 namespace wheelset {
 
@@ -23,17 +25,28 @@ using Vector10 = Eigen::Matrix<T, 10, 1>;
 enum ContactIndex : int {
   kLateral = 0,
   kVertical = 1,
-  kChi = 2,    // + 0 or 1 for the side
+  kChi = 2,    // + the index of the side (slot())
   kDelta = 4,  // ...
   kXi = 6,
   kGamma = 8
 };
 
+// The slot in X of the per-side unknown `first` (kChi, kDelta, kXi or kGamma) of `side`.
+constexpr int slot(ContactIndex first, Side side) {
+  return first + static_cast<int>(side);
+}
+
+// The first of the five residual rows of `side` in contact_residual() (eqs. 3–4): three of
+// position, two of tangency.
+constexpr int residual_row(Side side) {
+  return 5 * static_cast<int>(side);
+}
+
 // The paper's local geometry: nominal r, d and the local profile functions of each side.
 struct ContactGeometry {
   double r = 0.46;  // nominal rolling radius [m]
   double d = 0.75;  // nominal semi-gauge (lateral position of the centred contact) [m]
-  std::array<LocalProfile, 2> wheel;  // c_w(χ) per side (0: "+", 1: "−")
+  std::array<LocalProfile, 2> wheel;  // c_w(χ) per side, by index(Side)
   std::array<LocalProfile, 2> rail;   // c_r(γ) per side
 
   // The paper's own setting: local functions given directly (c(0) = 0, c'(0) = h on both).

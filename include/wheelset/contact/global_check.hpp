@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <tuple>
 #include <utility>
 
@@ -26,15 +27,15 @@ namespace wheelset {
 // contact has jumped).
 class SideGap {
  public:
-  SideGap(const ContactGeometry& g, const ContactState& s, int side)
+  SideGap(const ContactGeometry& g, const ContactState& s, Side side)
       : g_(g),
         s_(s),
         side_(side),
-        sigma_(side == 0 ? 1.0 : -1.0),
+        sigma_(lateral_sign(side)),
         pose_(s.yaw, s.roll, s.lateral(), s.vertical()) {}
 
   double operator()(double chi, double delta) const {
-    const auto k = static_cast<std::size_t>(side_);
+    const std::size_t k = index(side_);
     const double a = -g_.r + g_.wheel[k].value(chi);
     const bool bottom = delta == 0.0;
     const double px = bottom ? 0.0 : a * std::sin(delta), pz = bottom ? a : a * std::cos(delta);
@@ -63,12 +64,12 @@ class SideGap {
  private:
   const ContactGeometry& g_;
   const ContactState& s_;
-  int side_;
+  Side side_;
   double sigma_;
   detail::PoseFrame<double> pose_;
 };
 
-inline double wheel_rail_gap(const ContactGeometry& g, const ContactState& s, int side, double chi,
+inline double wheel_rail_gap(const ContactGeometry& g, const ContactState& s, Side side, double chi,
                              double delta) {
   return SideGap(g, s, side)(chi, delta);
 }
@@ -103,9 +104,9 @@ struct GlobalCheckOptions {
 // χ ≈ γ − σ y (small roll), widened by a margin that covers the roll and the yaw. Empty
 // (lo ≥ hi) if the wheel is off the rail.
 inline std::array<double, 2> wheel_above_rail(const ContactGeometry& g, const ContactState& s,
-                                              int side) {
-  const auto k = static_cast<std::size_t>(side);
-  const double sigma = side == 0 ? 1.0 : -1.0, margin = 2e-3;
+                                              Side side) {
+  const std::size_t k = index(side);
+  const double sigma = lateral_sign(side), margin = 2e-3;
   return {std::max(g.wheel[k].lower(), g.rail[k].lower() - sigma * s.lateral() - margin),
           std::min(g.wheel[k].upper(), g.rail[k].upper() - sigma * s.lateral() + margin)};
 }
@@ -116,8 +117,8 @@ inline std::array<CompetingContact, 2> competing_contacts(const ContactGeometry&
                                                           const ContactState& s,
                                                           const GlobalCheckOptions& o = {}) {
   std::array<CompetingContact, 2> out{};
-  for (int side = 0; side < 2; ++side) {
-    const auto k = static_cast<std::size_t>(side);
+  for (const Side side : kBothSides) {
+    const std::size_t k = index(side);
     const SideGap gap(g, s, side);
     const auto [lo, hi] = wheel_above_rail(g, s, side);
     if (!(hi > lo)) continue;
@@ -154,19 +155,31 @@ inline std::array<CompetingContact, 2> competing_contacts(const ContactGeometry&
   return out;
 }
 
+// The side whose candidate in `cc` is the lowest of those `qualifies` accepts (the left one when
+// both are equally low), or none.
+template <typename Predicate>
+std::optional<Side> lowest_side(const std::array<CompetingContact, 2>& cc, Predicate qualifies) {
+  std::optional<Side> lowest;
+  for (const Side side : kBothSides) {
+    const CompetingContact& c = cc[index(side)];
+    if (qualifies(c) && (!lowest || c.gap < cc[index(*lowest)].gap)) lowest = side;
+  }
+  return lowest;
+}
+
 // A start for Newton on the competing branch of `side`: the contact coordinates moved to the
 // candidate point, the rail coordinates below it.
-inline ContactState jump_guess(const ContactGeometry& g, const ContactState& s, int side,
+inline ContactState jump_guess(const ContactGeometry& g, const ContactState& s, Side side,
                                const CompetingContact& c) {
   ContactState t = s;
-  const double sigma = side == 0 ? 1.0 : -1.0;
+  const double sigma = lateral_sign(side);
   const detail::PoseFrame<double> pose(s.yaw, s.roll, s.lateral(), s.vertical());
-  const double a = -g.r + g.wheel[static_cast<std::size_t>(side)].value(c.chi);
+  const double a = -g.r + g.wheel[index(side)].value(c.chi);
   const auto w = pose.map(a * std::sin(c.delta), sigma * (g.d + c.chi), a * std::cos(c.delta));
-  t.X[kChi + side] = c.chi;
-  t.X[kDelta + side] = c.delta;
-  t.X[kXi + side] = w[0];
-  t.X[kGamma + side] = sigma * w[1] - g.d;
+  t.X[slot(kChi, side)] = c.chi;
+  t.X[slot(kDelta, side)] = c.delta;
+  t.X[slot(kXi, side)] = w[0];
+  t.X[slot(kGamma, side)] = sigma * w[1] - g.d;
   return t;
 }
 

@@ -5,6 +5,8 @@
 
 #include <numbers>
 
+#include "wheelset/side.hpp"
+
 namespace wheelset {
 
 // Contact angles above this count as flange contact, in both tables (60°).
@@ -16,7 +18,7 @@ inline constexpr double kFlangeContactAngle = std::numbers::pi / 3.0;
 // followed vanishes (a fold). Positions in metres.
 struct ContactJump {
   double lateral = 0.0;                         // where the contact jumps [m]
-  int side = 0;                                 // 0 left wheel, 1 right wheel
+  Side side = Side::kLeft;                      // the wheel whose contact jumps
   double from_wheel_s = 0.0, to_wheel_s = 0.0;  // on the wheel, s from the taping line [m]
   double from_rail_y = 0.0, to_rail_y = 0.0;    // on the rail head, rail coordinates [m]
 };

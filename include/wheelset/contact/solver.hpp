@@ -53,10 +53,10 @@ struct ContactState {
   bool ok() const { return status == ContactStatus::kConverged; }
   double lateral() const { return X[kLateral]; }  // y, toward +e2
   double vertical() const { return X[kVertical]; }
-  double chi(int side) const { return X[kChi + side]; }
-  double delta(int side) const { return X[kDelta + side]; }
-  double xi(int side) const { return X[kXi + side]; }
-  double gamma(int side) const { return X[kGamma + side]; }
+  double chi(Side side) const { return X[slot(kChi, side)]; }
+  double delta(Side side) const { return X[slot(kDelta, side)]; }
+  double xi(Side side) const { return X[slot(kXi, side)]; }
+  double gamma(Side side) const { return X[slot(kGamma, side)]; }
 };
 
 struct ContactSolverOptions {
@@ -102,9 +102,9 @@ class ContactSolver {
     J.setZero();
     const detail::PoseFrame<double> pose(s.yaw, s.roll, s.lateral(), s.vertical());
     const double cp = pose.cp, sp = pose.sp, ct = pose.ct, st = pose.st;
-    for (int side = 0; side < 2; ++side) {
-      const auto k = static_cast<std::size_t>(side);
-      const double sg = side == 0 ? 1.0 : -1.0;
+    for (const Side side : kBothSides) {
+      const std::size_t k = index(side);
+      const double sg = lateral_sign(side);
       double c[3], e[3];  // c_w, c_w', c_w'' at χ; c_r, c_r', c_r'' at γ
       g_.wheel[k].derivatives(s.chi(side), 3, c);
       g_.rail[k].derivatives(s.gamma(side), 3, e);
@@ -117,7 +117,7 @@ class ContactSolver {
       const auto n = pose.rotate(sg * sd, -c[1], sg * cd);
       const double my = sp * sg * sd - cp * c[1], mz = sg * cd;
       const double ny = n[1], nz = n[2];
-      const int r = 5 * side;
+      const int r = residual_row(side);
       F[r + 0] = w[0] - s.xi(side);
       F[r + 1] = w[1] - sg * (g_.d + s.gamma(side));
       F[r + 2] = w[2] - (-g_.r + e[0]);
@@ -126,7 +126,8 @@ class ContactSolver {
       // ∂/∂χ
       const double px_c = c[1] * sd, pz_c = c[1] * cd;
       const double qx_c = cp * px_c - sp * sg, qy_c = sp * px_c + cp * sg;
-      const int chi = kChi + side, del = kDelta + side, xi = kXi + side, gam = kGamma + side;
+      const int chi = slot(kChi, side), del = slot(kDelta, side), xi = slot(kXi, side),
+                gam = slot(kGamma, side);
       J(r + 0, chi) = qx_c;
       J(r + 1, chi) = ct * qy_c - st * pz_c;
       J(r + 2, chi) = st * qy_c + ct * pz_c;
@@ -181,9 +182,9 @@ class ContactSolver {
   // G(χ) = z_w(χ) − (−r + c_r(σ y_w(χ) − d)) at the contact of `side`. A contact needs G'' > 0:
   // the equations (3)–(4) are also solved where the gap is a maximum (past a fold of the branch,
   // where the wheel would penetrate beside the contact point).
-  double gap_curvature(const ContactState& s, int side) const {
-    const auto k = static_cast<std::size_t>(side);
-    const double sg = side == 0 ? 1.0 : -1.0;
+  double gap_curvature(const ContactState& s, Side side) const {
+    const std::size_t k = index(side);
+    const double sg = lateral_sign(side);
     double c[3], e[3];
     g_.wheel[k].derivatives(s.chi(side), 3, c);
     g_.rail[k].derivatives(s.gamma(side), 3, e);
@@ -193,9 +194,9 @@ class ContactSolver {
 
   // True if every contact coordinate lies on its profile.
   bool on_profiles(const ContactState& s) const {
-    for (int side = 0; side < 2; ++side) {
-      const auto& w = g_.wheel[static_cast<std::size_t>(side)];
-      const auto& rl = g_.rail[static_cast<std::size_t>(side)];
+    for (const Side side : kBothSides) {
+      const auto& w = g_.wheel[index(side)];
+      const auto& rl = g_.rail[index(side)];
       if (!(s.chi(side) >= w.lower() && s.chi(side) <= w.upper())) return false;
       if (!(s.gamma(side) >= rl.lower() && s.gamma(side) <= rl.upper())) return false;
     }
@@ -224,7 +225,7 @@ class ContactSolver {
       if (!std::isfinite(s.residual)) break;
       if (s.residual < options_.tolerance) {
         s.status = !on_profiles(s) ? ContactStatus::kOffProfile
-                   : (gap_curvature(s, 0) > 0 && gap_curvature(s, 1) > 0)
+                   : (gap_curvature(s, Side::kLeft) > 0 && gap_curvature(s, Side::kRight) > 0)
                        ? ContactStatus::kConverged
                        : ContactStatus::kNotMinimum;
         return;

@@ -90,7 +90,7 @@ class ContactTracker {
   ContactTracker(const ContactGeometry& g, const GlobalCheckOptions& global,
                  ContactTrackerOptions options = {})
       : g_(g), global_(global), options_(options) {
-    for (int side = 0; side < 2; ++side) build_side(side);
+    for (const Side side : kBothSides) build_side(side);
   }
 
   const ContactTrackerOptions& options() const { return options_; }
@@ -99,8 +99,8 @@ class ContactTracker {
 
   // A full scan of both sides at the state s (start, after a switch).
   void reset(const ContactState& s) {
-    for (int side = 0; side < 2; ++side) {
-      Side& d = sides_[static_cast<std::size_t>(side)];
+    for (const Side side : kBothSides) {
+      SideGrid& d = sides_[index(side)];
       full_scan(d, s);
       d.last = pose_of(s, side);
       d.step = {};
@@ -116,8 +116,8 @@ class ContactTracker {
   std::array<double, 2> update(const ContactState& s, double growth = 1.0) {
     growth_ = std::max(1.0, growth);
     std::array<double, 2> lowest{};
-    for (int side = 0; side < 2; ++side) {
-      Side& d = sides_[static_cast<std::size_t>(side)];
+    for (const Side side : kBothSides) {
+      SideGrid& d = sides_[index(side)];
       const Pose p = pose_of(s, side);
       d.step = bound(d, d.last, p);
       if (options_.every_step) {
@@ -139,15 +139,15 @@ class ContactTracker {
       }
       d.last = p;
       select(d, s, side);
-      lowest[static_cast<std::size_t>(side)] = lowest_followed(d, s, side);
+      lowest[index(side)] = lowest_followed(d, s, side);
     }
     return lowest;
   }
 
   // The event function of `side`: the lowest polished gap of the followed minima at the state s
   // (1 m if there are none). Nothing is stored.
-  double event_gap(const ContactState& s, int side) const {
-    const Side& d = sides_[static_cast<std::size_t>(side)];
+  double event_gap(const ContactState& s, Side side) const {
+    const SideGrid& d = sides_[index(side)];
     const Pose p = pose_of(s, side);
     double best = 1.0;
     for (int i = 0; i < d.tracked_count; ++i) {
@@ -168,8 +168,8 @@ class ContactTracker {
   }
 
   // The followed minimum of `side` with the lowest polished gap at s (the target of a jump).
-  TrackedMinimum lowest(const ContactState& s, int side) const {
-    const Side& d = sides_[static_cast<std::size_t>(side)];
+  TrackedMinimum lowest(const ContactState& s, Side side) const {
+    const SideGrid& d = sides_[index(side)];
     TrackedMinimum best;
     for (int i = 0; i < d.tracked_count; ++i) {
       const Followed& m = d.tracked[static_cast<std::size_t>(i)];
@@ -187,11 +187,11 @@ class ContactTracker {
     double gap = 0.0, d_chi = 0.0, d_delta = 0.0;              // G, G_χ, G_δ
     double chi_chi = 0.0, chi_delta = 0.0, delta_delta = 0.0;  // Hessian
   };
-  GapDerivatives gap_derivatives(const ContactState& s, int side, double chi, double delta) const {
-    const auto k = static_cast<std::size_t>(side);
+  GapDerivatives gap_derivatives(const ContactState& s, Side side, double chi, double delta) const {
+    const std::size_t k = index(side);
     const LocalProfile& w = g_.wheel[k];
     const LocalProfile& rl = g_.rail[k];
-    const double sg = side == 0 ? 1.0 : -1.0;
+    const double sg = lateral_sign(side);
     const detail::PoseFrame<double> pose(s.yaw, s.roll, s.lateral(), s.vertical());
     // (v_y, v_z) of the wheel frame vector v mapped by R1(ϑ) R3(ψ) (no translation).
     const auto map = [&](double vx, double vy, double vz) {
@@ -227,7 +227,7 @@ class ContactTracker {
   // a strict minimum of the gap over the wheel surface while it is positive; the branch folds
   // where it reaches zero. At zero yaw G_χδ = 0 and it equals ContactSolver::gap_curvature();
   // under yaw (δ of the contact ≠ 0) the coupling matters: near the S1002 flange face it decides.
-  double fold_function(const ContactState& s, int side) const {
+  double fold_function(const ContactState& s, Side side) const {
     const GapDerivatives d = gap_derivatives(s, side, s.chi(side), s.delta(side));
     if (!d.valid || !(d.delta_delta > 0)) return -1.0;
     return d.chi_chi - d.chi_delta * d.chi_delta / d.delta_delta;
@@ -235,8 +235,8 @@ class ContactTracker {
 
   // Newton in (χ, δ) on the gap G of `side` at the pose of s, with the exact profile derivatives,
   // from (chi, delta); trust region 0.5 mm in χ. Not found if it leaves the profiles.
-  TrackedMinimum polish(const ContactState& s, int side, double chi, double delta) const {
-    const LocalProfile& w = g_.wheel[static_cast<std::size_t>(side)];
+  TrackedMinimum polish(const ContactState& s, Side side, double chi, double delta) const {
+    const LocalProfile& w = g_.wheel[index(side)];
     TrackedMinimum out;
     const double trust = 5e-4;
     for (int it = 0; it < 12; ++it) {
@@ -275,7 +275,7 @@ class ContactTracker {
 
   // Polish from the followed position snapped to 0.1 µm / 0.1 µrad: where the tracker last left
   // a minimum depends on its history (to ~1e-11), the converged value should not.
-  TrackedMinimum polish_snapped(const ContactState& s, int side, const TrackedMinimum& m) const {
+  TrackedMinimum polish_snapped(const ContactState& s, Side side, const TrackedMinimum& m) const {
     return polish(s, side, std::round(m.chi * 1e7) * 1e-7, std::round(m.delta * 1e7) * 1e-7);
   }
 
@@ -292,8 +292,8 @@ class ContactTracker {
     Pose at;
     double slope = 0.0;  // S around it
   };
-  struct Side {
-    int side = 0;
+  struct SideGrid {
+    Side side = Side::kLeft;
     std::vector<double> chi, a, py, radius;             // grid, −r + c_w, σ(d + χ), |p̃|
     std::vector<double> wheel_slope, d_chi;             // c_w' and G_χ of the circle minimum
     std::vector<double> value, slope, delta_star;       // the grid's circle minima and their δ
@@ -315,13 +315,13 @@ class ContactTracker {
     double sd, cd, delta;
   };
 
-  static Pose pose_of(const ContactState& s, int side) {
+  static Pose pose_of(const ContactState& s, Side side) {
     return {s.lateral(), s.vertical(), s.yaw, s.roll, s.delta(side), s.chi(side)};
   }
 
   // The per-side maxima of |a|, |p_y|, |p̃| are used (they differ from the grid point's by a few
   // per cent).
-  static Bound bound(const Side& d, const Pose& from, const Pose& to) {
+  static Bound bound(const SideGrid& d, const Pose& from, const Pose& to) {
     // The grid values are minima over δ; the lowest point of a circle lies within |δ| ≤ δm
     // (a contact lead of up to 10 ψ for rail slopes up to 10, plus a margin).
     const double psi_m = std::max(std::abs(from.yaw), std::abs(to.yaw)),
@@ -331,12 +331,12 @@ class ContactTracker {
     return {std::abs(to.z - from.z) + e, std::abs(to.y - from.y) + e};
   }
 
-  void build_side(int side) {
-    const auto k = static_cast<std::size_t>(side);
-    Side& d = sides_[k];
+  void build_side(Side side) {
+    const std::size_t k = index(side);
+    SideGrid& d = sides_[k];
     d.side = side;
     const LocalProfile& w = g_.wheel[k];
-    const double sg = side == 0 ? 1.0 : -1.0;
+    const double sg = lateral_sign(side);
     const int n =
         std::max(8, static_cast<int>(std::ceil((w.upper() - w.lower()) / global_.scan_step)));
     const double h = (w.upper() - w.lower()) / n;
@@ -413,13 +413,13 @@ class ContactTracker {
   // contact's δ, then the vertex of the parabola in δ (under yaw the lowest point of a circle on
   // the flange lies several 0.01 rad from the contact's δ, which would overestimate its gap by
   // (r/2) Δδ² ≈ 0.1 mm). Stores the vertex's δ.
-  double grid_gap(Side& d, const Frame& f, std::size_t k) const {
-    const double sg = d.side == 0 ? 1.0 : -1.0;
+  double grid_gap(SideGrid& d, const Frame& f, std::size_t k) const {
+    const double sg = lateral_sign(d.side);
     const double a = d.a[k], px = a * f.sd, pz = a * f.cd;
     const auto w = f.map(px, d.py[k], pz);
     const double wy = w[1], wz = w[2];
     const double u = sg * wy - g_.d;
-    const Table& t = tables_[static_cast<std::size_t>(d.side)];
+    const Table& t = tables_[index(d.side)];
     d.delta_star[k] = f.delta;
     d.d_chi[k] = 0.0;
     if (!(u >= t.lower && u <= t.upper)) return std::numeric_limits<double>::infinity();
@@ -447,16 +447,16 @@ class ContactTracker {
 
   // Evaluates grid point k at the pose of f: its gap, the rail slope bound around the rail point
   // below it, and resets its accumulated bound.
-  void refresh(Side& d, const Frame& f, std::size_t k) const {
-    const double sg = d.side == 0 ? 1.0 : -1.0;
-    const Table& t = tables_[static_cast<std::size_t>(d.side)];
+  void refresh(SideGrid& d, const Frame& f, std::size_t k) const {
+    const double sg = lateral_sign(d.side);
+    const Table& t = tables_[index(d.side)];
     d.value[k] = grid_gap(d, f, k);
     const double qy = f.sp * d.a[k] * f.sd + f.cp * d.py[k], qz = d.a[k] * f.cd;
     d.slope[k] = t.max_slope(sg * (f.ct * qy - f.st * qz + f.y) - g_.d);
     d.since_vertical[k] = d.since_lateral[k] = 0.0;
   }
 
-  void full_scan(Side& d, const ContactState& s) {
+  void full_scan(SideGrid& d, const ContactState& s) {
     ++full_scans_;
     const Frame f(pose_of(s, d.side));
     for (std::size_t k = 0; k < d.chi.size(); ++k) refresh(d, f, k);
@@ -464,7 +464,7 @@ class ContactTracker {
 
   // Picks the grid minima below the threshold (lowest kTracked) and polishes them, warm-started
   // from a followed minimum close by.
-  void select(Side& d, const ContactState& s, int side) {
+  void select(SideGrid& d, const ContactState& s, Side side) {
     std::array<Followed, kTracked> next{};
     int count = 0;
     const std::size_t n = d.chi.size();
@@ -534,7 +534,7 @@ class ContactTracker {
     d.tracked_count = count;
   }
 
-  double lowest_followed(const Side& d, const ContactState& s, int side) const {
+  double lowest_followed(const SideGrid& d, const ContactState& s, Side side) const {
     double best = 1.0;
     for (int i = 0; i < d.tracked_count; ++i) {
       const TrackedMinimum& m = d.tracked[static_cast<std::size_t>(i)].minimum;
@@ -547,7 +547,7 @@ class ContactTracker {
   const ContactGeometry& g_;
   GlobalCheckOptions global_;
   ContactTrackerOptions options_;
-  std::array<Side, 2> sides_{};
+  std::array<SideGrid, 2> sides_{};
   std::array<Table, 2> tables_{};
   long full_scans_ = 0;
   double growth_ = 1.0;

@@ -22,7 +22,7 @@
 //    (Track::wheel_radius). Its global minimum over the common lateral range is the contact.
 //  - Contact angle: atan of the placed rail's slope dZ/dq at the contact (positive where the head
 //    falls toward the track centre: tread with positive conicity, gauge corner, flange).
-//  - Side index: 0 left, 1 right.
+//  - Sides: wheelset/side.hpp (Side::kLeft, Side::kRight).
 // Units: SI (metres, radians).
 #pragma once
 
@@ -65,7 +65,7 @@ struct DeltaRPoint {
   double r_right = 0.0;  // [m]
   double delta_r = 0.0;  // [m] r_right − r_left
   SideContact left, right;
-  const SideContact& side(int index) const { return index == 0 ? left : right; }
+  const SideContact& side(Side s) const { return s == Side::kLeft ? left : right; }
 };
 
 // Jumps (ContactJump, contact_jump.hpp): at `lateral` the gap's two lowest minima are equally
@@ -86,9 +86,9 @@ struct DeltaROptions {
   double distinct_minima = 5e-5;  // [m] minima closer than this are the same valley
 };
 
-// The contact of the wheel of `track` on side `side` (0 left, 1 right) at displacement y.
+// The contact of the wheel of `track` on side `side` at displacement y.
 // Throws InputError when the profiles leave no contact at this y.
-SideContact independent_wheel_contact(const Track& track, int side, double y,
+SideContact independent_wheel_contact(const Track& track, Side side, double y,
                                       const DeltaROptions& options = {});
 
 // Δr(y) on y = k · step for |k · step| ≤ y_max (symmetric about 0, which is included), plus ±y_max
@@ -148,24 +148,17 @@ inline double polish_shifted_minimum(const ShiftedGap& gap, double q0, double a,
   const double q = 0.5 * (a + b);
   return gap(q) <= gap(q0) ? q : q0;
 }
-
-inline std::string side_name(int side) {
-  return side == 0 ? "left" : "right";
-}
 }  // namespace detail
 
-inline SideContact independent_wheel_contact(const Track& track, int side, double y,
+inline SideContact independent_wheel_contact(const Track& track, Side side, double y,
                                              const DeltaROptions& options) {
-  if (side != 0 && side != 1)
-    throw InputError("independent_wheel_contact: side must be 0 (left) or 1 (right), not " +
-                     std::to_string(side));
-  const double shift = side == 1 ? y : -y;
+  const double shift = side == Side::kRight ? y : -y;
   const double q_tape = track.taping_line();
   const ProfileCurve& wheel = track.wheel_profile();
   const double lo = std::max(q_tape + wheel.lower() + shift, track.rail().lower());
   const double hi = std::min(q_tape + wheel.upper() + shift, track.rail().upper());
   const std::string where =
-      "the " + detail::side_name(side) + " wheel at y = " + detail::format_mm(y) + " mm";
+      std::string("the ") + to_string(side) + " wheel at y = " + detail::format_mm(y) + " mm";
   if (!(hi - lo > 1e-3))
     throw InputError(wheel.name(), 0,
                      where + " and its rail do not overlap laterally (wheel from " +
@@ -260,8 +253,8 @@ inline DeltaRTable independent_wheels_delta_r(const Track& left, const Track& ri
   for (double y : ys) {
     DeltaRPoint p;
     p.y = y;
-    p.left = independent_wheel_contact(left, 0, y, options);
-    p.right = independent_wheel_contact(right, 1, y, options);
+    p.left = independent_wheel_contact(left, Side::kLeft, y, options);
+    p.right = independent_wheel_contact(right, Side::kRight, y, options);
     p.r_left = p.left.rolling_radius;
     p.r_right = p.right.rolling_radius;
     p.delta_r = p.r_right - p.r_left;
@@ -274,7 +267,7 @@ inline DeltaRTable independent_wheels_delta_r(const Track& left, const Track& ri
   // interval the two branches' gap difference is linear in y, and the jump is where it vanishes.
   const double threshold = 3.0 * step + 5e-4;
   for (std::size_t i = 0; i + 1 < table.points.size(); ++i) {
-    for (int side = 0; side < 2; ++side) {
+    for (const Side side : kBothSides) {
       const SideContact& first = table.points[i].side(side);
       const SideContact& second = table.points[i + 1].side(side);
       if (!(std::abs(second.wheel_s - first.wheel_s) > threshold)) continue;
@@ -286,8 +279,7 @@ inline DeltaRTable independent_wheels_delta_r(const Track& left, const Track& ri
       while (yb - ya > options.jump_tolerance ||
              (yb - ya > 1e-9 && std::abs(cb.wheel_s - ca.wheel_s) > 1e-6)) {
         const double ym = 0.5 * (ya + yb);
-        const SideContact cm =
-            independent_wheel_contact(*tracks[static_cast<std::size_t>(side)], side, ym, options);
+        const SideContact cm = independent_wheel_contact(*tracks[index(side)], side, ym, options);
         if (std::abs(cm.wheel_s - ca.wheel_s) <= std::abs(cm.wheel_s - cb.wheel_s)) {
           ya = ym;
           ca = cm;

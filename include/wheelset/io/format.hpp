@@ -15,12 +15,12 @@
 #include <vector>
 
 #include "wheelset/profile/points.hpp"
+#include "wheelset/side.hpp"
 
 namespace wheelset {
 
 enum class ProfileKind { wheel, rail };
 enum class ProfileFormat { csv, simpack, miniprof, gensys, vampire };
-enum class ProfileSide { left, right };
 
 inline const char* profile_format_name(ProfileFormat f) {
   switch (f) {
@@ -50,7 +50,7 @@ struct ProfileFormatOptions {
   std::size_t min_points = 10;         // after trimming
   double fold_noise = 5e-5;            // [m] smaller steps back of the lateral coordinate are noise
   std::optional<ProfileFormat> format;  // overrides the format detection (extension, content)
-  std::optional<ProfileSide> side;      // the side read from a file with both (Vampire); left
+  std::optional<Side> side;             // the side read from a file with both (Vampire); left
   bool repair_zigzags = true;           // repair zig-zags of stitched measurements
   double zigzag_max_depth = 1e-3;       // [m] deeper steps back are fold-backs (trimmed)
 };

@@ -146,7 +146,7 @@ inline ProfileReadReport parse_vampire_profile(std::string_view text, const std:
     if (ignored.size() > 6) list += ", ...";
     notes.push_back("ignored: " + list);
   }
-  const bool right = options.side == ProfileSide::right;
+  const bool right = options.side == Side::kRight;
   std::vector<detail::formats::RawPoint> p;
   double side_difference = 0.0;
   for (std::size_t k = 0; k < rows.size(); ++k) {

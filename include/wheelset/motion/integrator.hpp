@@ -56,6 +56,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -115,8 +116,8 @@ struct OrbitSample {
 };
 
 struct OrbitJump {
-  double time = 0.0;  // [rad of spin]
-  int side = 0;       // 0: "+" side (+e2), 1: "−" side
+  double time = 0.0;        // [rad of spin]
+  Side side = Side::kLeft;  // the side whose contact switched
   bool fold = false;  // the branch ended (gap curvature → 0) rather than a two-point contact
   double yaw = 0.0, roll = 0.0, lateral = 0.0;  // pose at the switch (after it)
   double from_chi = 0.0, to_chi = 0.0;          // contact on the wheel, local coordinates [m]
@@ -243,16 +244,9 @@ class KinematicIntegrator {
         // root): try the nearest competing contact, else halve the step (as
         // contact_functions.hpp does).
         const auto cc = competing_contacts(solver_.geometry(), s, options_.global.fine());
-        int side = -1;
-        for (int k = 0; k < 2; ++k) {
-          const auto& c = cc[static_cast<std::size_t>(k)];
-          if (c.found && c.gap < 1e-4 &&
-              (side < 0 || c.gap < cc[static_cast<std::size_t>(side)].gap))
-            side = k;
-        }
-        if (side >= 0)
-          next = solve_at(
-              a, jump_guess(solver_.geometry(), s, side, cc[static_cast<std::size_t>(side)]));
+        const std::optional<Side> side =
+            lowest_side(cc, [](const CompetingContact& c) { return c.found && c.gap < 1e-4; });
+        if (side) next = solve_at(a, jump_guess(solver_.geometry(), s, *side, cc[index(*side)]));
         if (!next.ok()) {
           if (std::abs(step) < std::abs(full) * 1e-4) return next;  // give up: report the failure
           step *= 0.5;
@@ -262,16 +256,11 @@ class KinematicIntegrator {
       // The global check: switch to a competing contact that would penetrate.
       for (int round = 0; round < 4 && next.ok(); ++round) {
         auto cc = competing_contacts(solver_.geometry(), next, options_.global);
-        int side = -1;
-        for (int k = 0; k < 2; ++k)
-          if (cc[static_cast<std::size_t>(k)].gap < -1e-12 &&
-              (side < 0 ||
-               cc[static_cast<std::size_t>(k)].gap < cc[static_cast<std::size_t>(side)].gap))
-            side = k;
-        if (side < 0) break;
+        const std::optional<Side> side =
+            lowest_side(cc, [](const CompetingContact& c) { return c.gap < -1e-12; });
+        if (!side) break;
         cc = competing_contacts(solver_.geometry(), next, options_.global.fine());
-        next = solve_at(
-            a, jump_guess(solver_.geometry(), next, side, cc[static_cast<std::size_t>(side)]));
+        next = solve_at(a, jump_guess(solver_.geometry(), next, *side, cc[index(*side)]));
       }
       if (!next.ok()) {
         if (std::abs(step) < std::abs(full) * 1e-4) return next;
@@ -300,7 +289,10 @@ class KinematicIntegrator {
   int evaluate_roots(double t, N_Vector state, double* g) { return roots(t, state, g, this); }
   SUNContext context() const { return cvode_.context(); }
 
+  // The event functions of CVodeRootInit (the top of the file): the two phases, then the gap
+  // events of both sides (by index(Side)), then the fold events.
   static constexpr int kPhaseYaw = 0, kPhaseCoordinate = 1;
+  static constexpr std::size_t kGapEvent = 2, kFoldEvent = 4;
   // [1/m] The fold event fires when the contact's gap curvature G*'' (fold_function()) falls
   // below this, not at zero: past a fold the contact equations have no solution nearby, so the
   // right-hand side fails there and CVODE never accepts a step on the far side of the root. Near
@@ -412,9 +404,9 @@ class KinematicIntegrator {
     self->root_state_ = s;  // the main loop reuses it at the same state
     self->root_key_ = {u[0], u[1]};
     if (!s.ok() && s.status != ContactStatus::kNotMinimum) s = self->current_;
-    for (int side = 0; side < 2; ++side) {
-      g[2 + side] = self->tracker_.event_gap(s, side);
-      g[4 + side] = self->tracker_.fold_function(s, side) - kFoldMargin;
+    for (const Side side : kBothSides) {
+      g[kGapEvent + index(side)] = self->tracker_.event_gap(s, side);
+      g[kFoldEvent + index(side)] = self->tracker_.fold_function(s, side) - kFoldMargin;
     }
     return 0;
   }
@@ -427,7 +419,7 @@ class KinematicIntegrator {
 
   // Moves the contact of `side` to its competing point at the state (ψ, q). False if the new
   // branch cannot be solved.
-  bool switch_branch(double t, double psi, double q, int side, bool fold, Orbit& out) {
+  bool switch_branch(double t, double psi, double q, Side side, bool fold, Orbit& out) {
     const ContactState old = [&] {
       ContactState s = solve_state(psi, q, current_);
       return s.ok() || s.status == ContactStatus::kNotMinimum ? s : current_;
@@ -450,7 +442,7 @@ class KinematicIntegrator {
     }
     if (!distinct(fresh)) {  // a fold, or no followed target: a fine whole-wheel scan
       const CompetingContact target =
-          competing_contacts(g, old, options_.global.fine())[static_cast<std::size_t>(side)];
+          competing_contacts(g, old, options_.global.fine())[index(side)];
       if (!target.found) return false;
       fresh = solve_state(psi, q, jump_guess(g, old, side, target));
     }
@@ -489,9 +481,9 @@ class KinematicIntegrator {
     p.yaw_rate = r.yaw;
     p.roll_rate = r.roll;
     p.forward_rate = r.forward;
-    for (int side = 0; side < 2; ++side) {
-      p.chi[static_cast<std::size_t>(side)] = s.chi(side);
-      p.gamma[static_cast<std::size_t>(side)] = s.gamma(side);
+    for (const Side side : kBothSides) {
+      p.chi[index(side)] = s.chi(side);
+      p.gamma[index(side)] = s.gamma(side);
     }
     out.trajectory.push_back(p);
   }
@@ -593,8 +585,10 @@ class KinematicIntegrator {
     int info[6] = {0, 0, 0, 0, 0, 0};
     CVodeGetRootInfo(cvode_.memory(), info);
     bool reinit = false;
-    for (int side = 0; side < 2 && options_.detect_jumps; ++side) {
-      const bool gap = info[2 + side] != 0, fold = info[4 + side] != 0;
+    for (const Side side : kBothSides) {
+      if (!options_.detect_jumps) break;
+      const bool gap = info[kGapEvent + index(side)] != 0,
+                 fold = info[kFoldEvent + index(side)] != 0;
       if (!gap && !fold) continue;
       if (static_cast<int>(out.jumps.size()) >= options_.max_jumps ||
           !switch_branch(t, u[0], u[1], side, !gap, out)) {
@@ -627,11 +621,11 @@ class KinematicIntegrator {
     CVodeGetCurrentStep(cvode_.memory(), &h_next);
     const std::array<double, 2> lowest = tracker_.update(s, h_last > 0 ? h_next / h_last : 1.0);
     bool reinit = false;
-    for (int side = 0; side < 2; ++side) {
-      if (lowest[static_cast<std::size_t>(side)] < -1e-9) {
+    for (const Side side : kBothSides) {
+      if (lowest[index(side)] < -1e-9) {
         ++out.missed_jumps;
         if (!switch_branch(t, u[0], u[1], side, false, out)) {
-          out.message = "the tracker found penetration on side " + std::to_string(side) +
+          out.message = "the tracker found penetration on side " + std::to_string(index(side)) +
                         " at t = " + std::to_string(t) + " and the new branch cannot be solved";
           return false;
         }

@@ -38,19 +38,19 @@ struct Rates {
   T vertical;  // ż / ω
 };
 
-// The lever arms ρ± = P± − x_c from the wheelset centre to the contact points, side 0 ("+")
-// first. The contact points are the rail points P± = [ξ±, ±(d + γ±), −r + c_r(γ±)] relative to
-// x = 0 (x is absorbed in ξ).
+// The lever arms ρ± = P± − x_c from the wheelset centre to the contact points, by index(Side)
+// (the "+" side, Side::kLeft, first). The contact points are the rail points P± = [ξ±, ±(d + γ±),
+// −r + c_r(γ±)] relative to x = 0 (x is absorbed in ξ).
 template <typename T>
 std::array<std::array<T, 3>, 2> lever_arms(const ContactGeometry& g, const Vector10<T>& X) {
   std::array<std::array<T, 3>, 2> rho;
-  for (int side = 0; side < 2; ++side) {
-    const double sigma = side == 0 ? 1.0 : -1.0;
-    const T gamma = X[kGamma + side];
-    auto& r = rho[static_cast<std::size_t>(side)];
-    r[0] = X[kXi + side];
+  for (const Side side : kBothSides) {
+    const double sigma = lateral_sign(side);
+    const T gamma = X[slot(kGamma, side)];
+    auto& r = rho[index(side)];
+    r[0] = X[slot(kXi, side)];
     r[1] = T(sigma) * (T(g.d) + gamma) - X[kLateral];
-    r[2] = T(-g.r) + g.rail[static_cast<std::size_t>(side)].value(gamma) - X[kVertical];
+    r[2] = T(-g.r) + g.rail[index(side)].value(gamma) - X[kVertical];
   }
   return rho;
 }
