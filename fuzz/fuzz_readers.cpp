@@ -85,7 +85,7 @@ void fuzz_any(const std::uint8_t* data, std::size_t size) {
   static const char* const names[] = {"f.dat",   "f.csv",  "f.prw", "f.prr", "f.whl", "f.ban",
                                       "f.wheel", "f.rail", "f.whe", "f.rai", "f",     "f.WHE"};
   ProfileFormatOptions options;
-  if (flags & 1) options.kind = (flags & 2) ? ProfileKind::rail : ProfileKind::wheel;
+  if (flags & 1) options.kind = (flags & 2) ? ProfileKind::kRail : ProfileKind::kWheel;
   if (flags & 4) options.side = Side::kRight;
   options.repair_zigzags = !(flags & 8);
   const char* name = names[(flags >> 4) % (sizeof names / sizeof names[0])];
@@ -102,8 +102,9 @@ void fuzz_any(const std::uint8_t* data, std::size_t size) {
         if (!(c.points.lateral[i] > c.points.lateral[i - 1])) std::abort();
     } catch (const InputError&) {
     }
-    for (const auto format : {ProfileFormat::csv, ProfileFormat::simpack, ProfileFormat::miniprof,
-                              ProfileFormat::gensys, ProfileFormat::vampire})
+    for (const auto format :
+         {ProfileFormat::kCsv, ProfileFormat::kSimpack, ProfileFormat::kMiniprof,
+          ProfileFormat::kGensys, ProfileFormat::kVampire})
       (void)format_profile(r.points, r.kind, format, {"fuzz"});
   } catch (const InputError&) {
   }

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
     const ProfilePoints all = read_profile_csv(entry.path());
     const bool rail = entry.path().stem().string().find("Rail") != std::string::npos ||
                       entry.path().stem().string().find("UIC") != std::string::npos;
-    const ProfileKind kind = rail ? ProfileKind::rail : ProfileKind::wheel;
+    const ProfileKind kind = rail ? ProfileKind::kRail : ProfileKind::kWheel;
     ProfilePoints p;
     p.source = entry.path().stem().string();
     const std::size_t step = std::max<std::size_t>(1, all.size() / 60);
@@ -32,18 +32,18 @@ int main(int argc, char** argv) {
       p.lateral.push_back(all.lateral[i]);
       p.vertical.push_back(all.vertical[i]);
     }
-    const std::pair<ProfileFormat, const char*> formats[] = {{ProfileFormat::csv, "csv"},
-                                                             {ProfileFormat::simpack, "simpack"},
-                                                             {ProfileFormat::miniprof, "miniprof"},
-                                                             {ProfileFormat::gensys, "gensys"},
-                                                             {ProfileFormat::vampire, "vampire"}};
+    const std::pair<ProfileFormat, const char*> formats[] = {{ProfileFormat::kCsv, "csv"},
+                                                             {ProfileFormat::kSimpack, "simpack"},
+                                                             {ProfileFormat::kMiniprof, "miniprof"},
+                                                             {ProfileFormat::kGensys, "gensys"},
+                                                             {ProfileFormat::kVampire, "vampire"}};
     for (const auto& [format, target] : formats) {
       const std::string text = format_profile(p, kind, format, {"seed from " + p.source});
       for (const std::string& dir : {std::string(target), std::string("any")}) {
         fs::create_directories(out_dir / dir);
         std::ofstream out(out_dir / dir / (p.source + "." + target), std::ios::binary);
         // fuzz_any reads its options from the first byte: 0 = no kind given, default name.
-        if (dir == "any") out << static_cast<char>(kind == ProfileKind::rail ? 3 : 1);
+        if (dir == "any") out << static_cast<char>(kind == ProfileKind::kRail ? 3 : 1);
         out << text;
         ++written;
       }

@@ -67,9 +67,9 @@ void compute_asymmetric(const Options& o, Result& res,
                         const std::function<ProfilePoints(const std::string&, ProfileKind)>& read) {
   res.asymmetric = true;
   const ProfilePoints wheel_right =
-      o.wheel_right_file.empty() ? res.wheel_points : read(o.wheel_right_file, ProfileKind::wheel);
+      o.wheel_right_file.empty() ? res.wheel_points : read(o.wheel_right_file, ProfileKind::kWheel);
   const ProfilePoints rail_right =
-      o.rail_right_file.empty() ? res.rail_points : read(o.rail_right_file, ProfileKind::rail);
+      o.rail_right_file.empty() ? res.rail_points : read(o.rail_right_file, ProfileKind::kRail);
   if (!o.rail_right_file.empty()) {
     const std::string tilt = check_rail_inclination(rail_right, track_setup(o).rail_inclination);
     if (!tilt.empty()) res.warnings.push_back("right side: " + tilt);
@@ -220,8 +220,8 @@ Result compute(const Options& o,
         for (const auto& note : r.notes) std::cerr << file << ": " << note << '\n';
       return std::move(r.points);
     };
-    res.wheel_points = read(o.wheel_file, ProfileKind::wheel);
-    res.rail_points = read(o.rail_file, ProfileKind::rail);
+    res.wheel_points = read(o.wheel_file, ProfileKind::kWheel);
+    res.rail_points = read(o.rail_file, ProfileKind::kRail);
     // A rail head that is already inclined, inclined again (or mirrored): say so.
     const std::string tilt =
         check_rail_inclination(res.rail_points, track_setup(o).rail_inclination);

@@ -56,7 +56,7 @@ int run_perturb(int argc, char** argv) {
     const bool is_wheel = !wheel_file.empty();
     const std::string& in = is_wheel ? wheel_file : rail_file;
     ProfileFormatOptions options;
-    options.kind = is_wheel ? ProfileKind::wheel : ProfileKind::rail;
+    options.kind = is_wheel ? ProfileKind::kWheel : ProfileKind::kRail;
     const ProfileReadReport read = read_profile_any(in, options);
     InstrumentErrors errors;
     errors.noise_sigma = sigma_um * 1e-6;
@@ -73,8 +73,8 @@ int run_perturb(int argc, char** argv) {
                     sigma_um, seed, step_mm, phase_mm, offset_mm, rotation_mrad),
         fmt::format("noise estimated from the input's points: {:.3g} um",
                     estimate_noise(read.points).sigma * 1e6)};
-    write_profile(out_file, out, is_wheel ? ProfileKind::wheel : ProfileKind::rail,
-                  ProfileFormat::csv, comments);
+    write_profile(out_file, out, is_wheel ? ProfileKind::kWheel : ProfileKind::kRail,
+                  ProfileFormat::kCsv, comments);
     return 0;
   } catch (const InputError& e) {
     std::cerr << "wheelset-kin perturb: error: " << e.what() << '\n';

@@ -121,7 +121,7 @@ std::vector<std::string> s1002_notes(const standard::S1002Wheel& wheel) {
 }
 
 std::string layout_text(standard::Rail60E1::Layout layout) {
-  return layout == standard::Rail60E1::Layout::Junction10_5
+  return layout == standard::Rail60E1::Layout::kJunction10_5
              ? "R300/R80 junction at +-10.5 mm, R80/R13 at +-25.98797 mm (layout of EN 15302 "
                "rail A, the Manchester benchmark and GENSYS)"
              : "R300/R80 junction at +-10.228 mm, R80/R13 at +-26.0265 mm (transcription of EN "
@@ -140,7 +140,7 @@ void write_60e1(const std::filesystem::path& file, standard::Rail60E1::Layout la
 
 int run(int argc, char** argv) {
   std::filesystem::path out = "profiles";
-  auto layout = standard::Rail60E1::Layout::Junction10_5;
+  auto layout = standard::Rail60E1::Layout::kJunction10_5;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -156,9 +156,9 @@ int run(int argc, char** argv) {
     } else if (arg == "--rail-layout") {
       const std::string value = argv[++i];
       if (value == "10.5") {
-        layout = standard::Rail60E1::Layout::Junction10_5;
+        layout = standard::Rail60E1::Layout::kJunction10_5;
       } else if (value == "10.228") {
-        layout = standard::Rail60E1::Layout::Junction10_228;
+        layout = standard::Rail60E1::Layout::kJunction10_228;
       } else {
         std::fprintf(stderr, "wheelset-profiles: --rail-layout must be 10.5 or 10.228, not '%s'\n",
                      value.c_str());
@@ -178,7 +178,7 @@ int run(int argc, char** argv) {
     return 1;
   }
 
-  const standard::S1002Wheel s1002;  // Variant::Blended
+  const standard::S1002Wheel s1002;  // Variant::kBlended
   write_wheel(out / "S1002.csv", s1002,
               "S1002 wheel tread profile (flange height 28 mm, flange thickness 32.5 mm), "
               "-70 <= s <= 60 mm",
@@ -186,7 +186,7 @@ int run(int argc, char** argv) {
               "published value jumps smoothed by C4 blends (see the notes)",
               s1002_notes(s1002));
   write_60e1(out / "UIC60.csv", layout);
-  write_60e1(out / "UIC60_10228.csv", standard::Rail60E1::Layout::Junction10_228);
+  write_60e1(out / "UIC60_10228.csv", standard::Rail60E1::Layout::kJunction10_228);
   write_rail(out / "UIC54.csv", standard::Rail54E1(),
              "54E1 (UIC54) rail head profile, R300/R80 junction at +-10.012 mm, R80/R13 at "
              "+-24.8635 mm",
@@ -194,8 +194,8 @@ int run(int argc, char** argv) {
              "z = -20 mm; centres from tangency at the given junctions; head width 70.0 mm",
              "Un-inclined rail: apply the track's rail inclination (e.g. 1:40 or 1:20) when "
              "placing it.");
-  for (auto variant : {standard::En15302Wheel::Variant::A, standard::En15302Wheel::Variant::B,
-                       standard::En15302Wheel::Variant::H, standard::En15302Wheel::Variant::I}) {
+  for (auto variant : {standard::En15302Wheel::Variant::kA, standard::En15302Wheel::Variant::kB,
+                       standard::En15302Wheel::Variant::kH, standard::En15302Wheel::Variant::kI}) {
     const standard::En15302Wheel wheel(variant);
     const std::string letter(1, standard::En15302Wheel::letter(variant));
     write_wheel(out / ("EN15302_Wheel" + letter + ".csv"), wheel,

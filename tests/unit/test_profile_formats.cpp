@@ -91,7 +91,7 @@ TEST(SimpackReader, WheelMirroredWithInversionAndUnits) {
                                            "    bound.y.min = 1\n    bound.y.max = 0\n",
                                            rows));
   const ProfileReadReport r = read_simpack_profile(path);
-  EXPECT_EQ(r.kind, ProfileKind::wheel);
+  EXPECT_EQ(r.kind, ProfileKind::kWheel);
   EXPECT_EQ(r.format, "SIMPACK");
   ASSERT_EQ(r.points.size(), 121u);
   EXPECT_NEAR(r.points.lateral.front(), -0.060, 1e-9);
@@ -119,7 +119,7 @@ TEST(SimpackReader, RailShiftRotateBoundAndMetres) {
                              "    bound.y.min = -0.035\n    bound.y.max = 0.035\n",
                              rows));
   const ProfileReadReport r = read_profile_any(path);
-  EXPECT_EQ(r.kind, ProfileKind::rail);
+  EXPECT_EQ(r.kind, ProfileKind::kRail);
   ASSERT_EQ(r.points.size(), 61u);
   for (std::size_t i = 0; i < r.points.size(); ++i)
     EXPECT_NEAR(r.points.vertical[i], rail_z(r.points.lateral[i] * 1e3) * 1e-3, 2e-9);
@@ -240,7 +240,7 @@ TEST(MiniProfReader, ColumnDefQuotedRowsAndAxes) {
   for (bool down : {false, true}) {
     const auto path = write(down ? "down.ban" : "up.ban", miniprof_rail(down));
     const ProfileReadReport r = read_profile_any(path);
-    EXPECT_EQ(r.kind, ProfileKind::rail);
+    EXPECT_EQ(r.kind, ProfileKind::kRail);
     EXPECT_EQ(r.format, "MiniProf");
     ASSERT_EQ(r.points.size(), 61u);
     for (std::size_t i = 0; i < r.points.size(); ++i)
@@ -260,7 +260,7 @@ TEST(MiniProfReader, Old101WheelWithVerticalFieldFace) {
   text += "130.0 -5.0 0.000\n130.0 -10.0 0.000\n";  // the rim's vertical field face
   const auto path = write("w.whl", text);
   const ProfileReadReport r = read_profile_any(path);
-  EXPECT_EQ(r.kind, ProfileKind::wheel);
+  EXPECT_EQ(r.kind, ProfileKind::kWheel);
   EXPECT_EQ(r.format, "MiniProf 101");
   ASSERT_EQ(r.points.size(), 129u);
   EXPECT_NEAR(r.points.lateral.front(), -0.068, 1e-12);
@@ -315,7 +315,7 @@ TEST(ReadProfileAny, DetectsFormatFromContent) {
   EXPECT_TRUE(has_note(r, "SIMPACK format detected from the content"));
   const auto mp = write("rail.dat", miniprof_rail(false));
   ProfileFormatOptions options;
-  options.kind = ProfileKind::rail;
+  options.kind = ProfileKind::kRail;
   const ProfileReadReport m = read_profile_any(mp, options);
   EXPECT_EQ(m.format, "MiniProf");
   EXPECT_TRUE(has_note(m, "MiniProf format detected from the content"));
@@ -342,7 +342,7 @@ TEST(GensysReader, WheelAxesFromTheManual) {
   }
   const ProfileReadReport r = parse_profile_any(text, "test.wheel");
   EXPECT_EQ(r.format, "GENSYS");
-  EXPECT_EQ(r.kind, ProfileKind::wheel);
+  EXPECT_EQ(r.kind, ProfileKind::kWheel);
   ASSERT_EQ(r.points.size(), 129u);
   EXPECT_NEAR(r.points.lateral.front(), -0.068, 1e-12);
   EXPECT_NEAR(r.points.lateral.back(), 0.060, 1e-12);
@@ -357,7 +357,7 @@ TEST(GensysReader, RailAxesAndCommas) {
   std::string text;
   for (int i = -30; i <= 30; ++i) text += num(-i) + ", " + num(-rail_z(i)) + "\n";  // Y=-y, Z=-z
   const ProfileReadReport r = parse_profile_any(text, "head.rail");
-  EXPECT_EQ(r.kind, ProfileKind::rail);
+  EXPECT_EQ(r.kind, ProfileKind::kRail);
   ASSERT_EQ(r.points.size(), 61u);
   for (std::size_t i = 0; i < r.points.size(); ++i) {
     EXPECT_NEAR(r.points.lateral[i], (i - 30.0) * 1e-3, 1e-12);
@@ -385,14 +385,14 @@ TEST(GensysReader, ErrorsAndKind) {
         << e.what();
   }
   ProfileFormatOptions options;
-  options.format = ProfileFormat::gensys;
+  options.format = ProfileFormat::kGensys;
   try {
     (void)parse_profile_any(rows, "profile.txt", options);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot tell wheel from rail"), std::string::npos);
   }
-  options.kind = ProfileKind::rail;
+  options.kind = ProfileKind::kRail;
   const ProfileReadReport r = parse_profile_any(rows, "profile.txt", options);
   EXPECT_EQ(r.format, "GENSYS");
   EXPECT_TRUE(has_note(r, "format given by the caller"));
@@ -409,7 +409,7 @@ TEST(VampireReader, WheelFourColumnsTreadDatum) {
   }
   const ProfileReadReport r = parse_profile_any(text, "w.whe");
   EXPECT_EQ(r.format, "Vampire");
-  EXPECT_EQ(r.kind, ProfileKind::wheel);
+  EXPECT_EQ(r.kind, ProfileKind::kWheel);
   ASSERT_EQ(r.points.size(), 129u);
   EXPECT_NEAR(r.points.lateral.front(), -0.068, 1e-12);
   for (std::size_t i = 0; i < r.points.size(); ++i)
@@ -454,7 +454,7 @@ TEST(VampireReader, RailThreeColumnsAndErrors) {
   for (int i = -30; i <= 30; ++i)
     text += num(i) + " " + num(-rail_z(i)) + " " + num(-rail_z(i)) + "\n";
   const ProfileReadReport r = parse_profile_any(text, "r.rai");
-  EXPECT_EQ(r.kind, ProfileKind::rail);
+  EXPECT_EQ(r.kind, ProfileKind::kRail);
   ASSERT_EQ(r.points.size(), 61u);
   for (std::size_t i = 0; i < r.points.size(); ++i)
     EXPECT_NEAR(r.points.vertical[i], rail_z(r.points.lateral[i] * 1e3) * 1e-3, 1e-12);
@@ -506,17 +506,18 @@ TEST(ProfileWriters, RoundTripEveryFormat) {
     ProfileKind kind;
   };
   const std::pair<ProfileFormat, std::array<const char*, 2>> formats[] = {
-      {ProfileFormat::csv, {".csv", ".csv"}},
-      {ProfileFormat::simpack, {".prw", ".prr"}},
-      {ProfileFormat::miniprof, {".whl", ".ban"}},
-      {ProfileFormat::gensys, {".wheel", ".rail"}},
-      {ProfileFormat::vampire, {".whe", ".rai"}}};
-  for (const Case c : {Case{"S1002.csv", ProfileKind::wheel}, Case{"UIC60.csv", ProfileKind::rail},
-                       Case{"EN15302_WheelB.csv", ProfileKind::wheel},
-                       Case{"EN15302_RailA.csv", ProfileKind::rail}}) {
+      {ProfileFormat::kCsv, {".csv", ".csv"}},
+      {ProfileFormat::kSimpack, {".prw", ".prr"}},
+      {ProfileFormat::kMiniprof, {".whl", ".ban"}},
+      {ProfileFormat::kGensys, {".wheel", ".rail"}},
+      {ProfileFormat::kVampire, {".whe", ".rai"}}};
+  for (const Case c :
+       {Case{"S1002.csv", ProfileKind::kWheel}, Case{"UIC60.csv", ProfileKind::kRail},
+        Case{"EN15302_WheelB.csv", ProfileKind::kWheel},
+        Case{"EN15302_RailA.csv", ProfileKind::kRail}}) {
     const ProfilePoints original = read_profile_csv(dir / c.file);
     for (const auto& [format, exts] : formats) {
-      const std::string ext = exts[c.kind == ProfileKind::wheel ? 0 : 1];
+      const std::string ext = exts[c.kind == ProfileKind::kWheel ? 0 : 1];
       const std::string what = std::string(c.file) + " as " + profile_format_name(format) + ": ";
       const std::string text = format_profile(original, c.kind, format, {"round trip", "test"});
       ProfileFormatOptions options;
@@ -529,7 +530,7 @@ TEST(ProfileWriters, RoundTripEveryFormat) {
       write_profile(path, original, c.kind, format, {"written by the test"});
       const ProfileReadReport file_back = read_profile_any(path, options);
       expect_same(file_back.points, original, what + "(file) ");
-      if (format != ProfileFormat::csv) {
+      if (format != ProfileFormat::kCsv) {
         const ProfileReadReport own = read_profile_any(path);
         EXPECT_EQ(own.kind, c.kind) << what;
         expect_same(own.points, original, what + "(own kind) ");
@@ -542,7 +543,7 @@ TEST(ProfileWriters, RejectsNonFinite) {
   ProfilePoints p;
   p.lateral = {0.0, 1.0};
   p.vertical = {0.0, std::nan("")};
-  EXPECT_THROW((void)format_profile(p, ProfileKind::rail, ProfileFormat::gensys), InputError);
+  EXPECT_THROW((void)format_profile(p, ProfileKind::kRail, ProfileFormat::kGensys), InputError);
 }
 
 // --- plausibility ----------------------------------------------------------------------------
@@ -561,7 +562,7 @@ TEST(Plausibility, CsvWheelFlangeOnTheWrongSideOrUpsideDown) {
     upside_down.push_back({-i * 1.0, -wheel_f(-i)});
   }
   ProfileFormatOptions options;
-  options.kind = ProfileKind::wheel;
+  options.kind = ProfileKind::kWheel;
   EXPECT_NO_THROW((void)parse_profile_any(csv_of(good), "good.csv", options));
   try {
     (void)parse_profile_any(csv_of(mirrored), "m.csv", options);
@@ -625,9 +626,10 @@ TEST(Plausibility, RailInclination) {
   EXPECT_NE(away.find("away from the track centre"), std::string::npos) << away;
   // read_profile_any says it in the notes.
   ProfileFormatOptions options;
-  options.kind = ProfileKind::rail;
-  const ProfileReadReport r = parse_profile_any(
-      format_profile(inclined, ProfileKind::rail, ProfileFormat::gensys), "inclined.rail", options);
+  options.kind = ProfileKind::kRail;
+  const ProfileReadReport r =
+      parse_profile_any(format_profile(inclined, ProfileKind::kRail, ProfileFormat::kGensys),
+                        "inclined.rail", options);
   EXPECT_TRUE(has_note(r, "toward the track centre: pre-inclined"));
 }
 

@@ -74,14 +74,14 @@ std::vector<Jump> jumps(const AnalyticProfile& p) {
 
 std::vector<std::shared_ptr<AnalyticProfile>> all_profiles() {
   return {std::make_shared<S1002Wheel>(),
-          std::make_shared<S1002Wheel>(S1002Wheel::Variant::Published),
+          std::make_shared<S1002Wheel>(S1002Wheel::Variant::kPublished),
           std::make_shared<Rail60E1>(),
-          std::make_shared<Rail60E1>(Rail60E1::Layout::Junction10_228),
+          std::make_shared<Rail60E1>(Rail60E1::Layout::kJunction10_228),
           std::make_shared<Rail54E1>(),
-          std::make_shared<En15302Wheel>(En15302Wheel::Variant::A),
-          std::make_shared<En15302Wheel>(En15302Wheel::Variant::B),
-          std::make_shared<En15302Wheel>(En15302Wheel::Variant::H),
-          std::make_shared<En15302Wheel>(En15302Wheel::Variant::I),
+          std::make_shared<En15302Wheel>(En15302Wheel::Variant::kA),
+          std::make_shared<En15302Wheel>(En15302Wheel::Variant::kB),
+          std::make_shared<En15302Wheel>(En15302Wheel::Variant::kH),
+          std::make_shared<En15302Wheel>(En15302Wheel::Variant::kI),
           std::make_shared<En15302RailA>()};
 }
 
@@ -90,11 +90,11 @@ std::vector<std::shared_ptr<AnalyticProfile>> all_profiles() {
 
 TEST(S1002, DomainAndJunctions) {
   const S1002Wheel w;
-  EXPECT_EQ(w.variant(), S1002Wheel::Variant::Blended);  // the default
+  EXPECT_EQ(w.variant(), S1002Wheel::Variant::kBlended);  // the default
   EXPECT_DOUBLE_EQ(w.lower(), -0.070);
   EXPECT_DOUBLE_EQ(w.upper(), 0.060);
-  const S1002Wheel published(S1002Wheel::Variant::Published);
-  EXPECT_EQ(published.variant(), S1002Wheel::Variant::Published);
+  const S1002Wheel published(S1002Wheel::Variant::kPublished);
+  EXPECT_EQ(published.variant(), S1002Wheel::Variant::kPublished);
   EXPECT_TRUE(published.blends().empty());
   const std::vector<double> expected{-62.764705882, -49.662510381, -39.764473993, -38.426669071,
                                      -35.0,         -26.0,         32.15796};
@@ -180,7 +180,7 @@ TEST(S1002, TreadSlopes) {
 // The published polynomial coefficients leave small value jumps at s = -35 (R13 arc / flange
 // root) and s = -26 (flange root / tread); the published variant keeps them.
 TEST(S1002, PublishedJunctionContinuity) {
-  const S1002Wheel w(S1002Wheel::Variant::Published);
+  const S1002Wheel w(S1002Wheel::Variant::kPublished);
   for (const Jump& j : jumps(w)) {
     std::printf("S1002 junction s = %14.9f: value jump % .3e mm, slope jump % .3e\n", j.at_mm,
                 j.value_mm, j.slope);
@@ -229,7 +229,7 @@ TEST(S1002Blend, Smoothstep) {
 // The blend windows, the change against the published sections, and the exact identity outside.
 TEST(S1002Blend, WithinTheJumpInTheWindowAndIdenticalOutside) {
   const S1002Wheel w;
-  const S1002Wheel published(S1002Wheel::Variant::Published);
+  const S1002Wheel published(S1002Wheel::Variant::kPublished);
   const double half = S1002Wheel::kBlendHalfWidthMm;
   EXPECT_EQ(half, 2.0);
   ASSERT_EQ(w.blends().size(), 2u);
@@ -293,7 +293,7 @@ TEST(S1002Blend, C2AcrossTheWindowEnds) {
   const auto& sections = w.sections();
   int blends = 0;
   for (std::size_t i = 0; i < sections.size(); ++i) {
-    if (sections[i].kind != Section::Kind::blend) continue;
+    if (sections[i].kind != Section::Kind::kBlend) continue;
     ++blends;
     ASSERT_GT(i, 0u);
     ASSERT_LT(i + 1, sections.size());
@@ -337,7 +337,7 @@ TEST(S1002Blend, C2AcrossTheWindowEnds) {
     // flange-root polynomial (~1e-11 mm) into F'' (measured 2e-10 there): allow 1e-8
     EXPECT_LT(mismatch(w, s), s == -35.0 || s == -26.0 ? 1e-8 : 1e-9) << s;
   }
-  const S1002Wheel published(S1002Wheel::Variant::Published);
+  const S1002Wheel published(S1002Wheel::Variant::kPublished);
   EXPECT_GT(mismatch(published, -35.0), 1e-6);
   EXPECT_GT(mismatch(published, -26.0), 1e-6);
 }
@@ -346,7 +346,7 @@ TEST(S1002Blend, C2AcrossTheWindowEnds) {
 // [-37, -33], 0.29 % in [-28, -24].
 TEST(S1002Blend, SecondDerivativeCloseToThePublished) {
   const S1002Wheel w;
-  const S1002Wheel published(S1002Wheel::Variant::Published);
+  const S1002Wheel published(S1002Wheel::Variant::kPublished);
   for (const auto& blend : w.blends()) {
     double worst = 0.0;
     for (double s = blend.at_mm - blend.half_width_mm; s <= blend.at_mm + blend.half_width_mm;
@@ -386,7 +386,7 @@ double spline_error_near(const AnalyticProfile& p, double at_mm, double reach_mm
 
 TEST(S1002Blend, SplineCurvatureHasNoSpikeAtTheFormerJumps) {
   const S1002Wheel w;
-  const S1002Wheel published(S1002Wheel::Variant::Published);
+  const S1002Wheel published(S1002Wheel::Variant::kPublished);
   const double reach = S1002Wheel::kBlendHalfWidthMm - 0.5;  // 1.5 mm
   // at least 5 samples between the checked range and each window end
   const auto samples = w.sample();
@@ -480,7 +480,7 @@ void expect_point_on_profile(const AnalyticProfile& rail, Point p, double tol_mm
 // it to 2e-5 mm: the table is rounded to 5 decimals.
 TEST(Rail60E1, Layout10_5MatchesPublishedTable) {
   const Rail60E1 rail;
-  EXPECT_EQ(rail.layout(), Rail60E1::Layout::Junction10_5);
+  EXPECT_EQ(rail.layout(), Rail60E1::Layout::kJunction10_5);
   expect_rail_head(rail, 72.0);
   const double tol = 2e-5;
   const auto j = rail.junctions();
@@ -507,7 +507,7 @@ TEST(Rail60E1, Layout10_5MatchesPublishedTable) {
 }
 
 TEST(Rail60E1, Layout10_228MatchesPublishedTranscription) {
-  const Rail60E1 rail(Rail60E1::Layout::Junction10_228);
+  const Rail60E1 rail(Rail60E1::Layout::kJunction10_228);
   expect_rail_head(rail, 72.0);
   const double tol = 2e-5;
   const auto j = rail.junctions();
@@ -537,8 +537,8 @@ TEST(Rail54E1, HeadWidth70AndTangency) {
 // The constants are published to 4-6 digits, so the sections meet only to about 1e-3 mm
 // (largest: 8.2e-4 mm at the R20 / flange line boundary of wheels B and H).
 TEST(En15302Wheel, ContinuityAtSectionBoundaries) {
-  for (auto v : {En15302Wheel::Variant::A, En15302Wheel::Variant::B, En15302Wheel::Variant::H,
-                 En15302Wheel::Variant::I}) {
+  for (auto v : {En15302Wheel::Variant::kA, En15302Wheel::Variant::kB, En15302Wheel::Variant::kH,
+                 En15302Wheel::Variant::kI}) {
     const En15302Wheel w(v);
     EXPECT_EQ(w.variant(), v);
     EXPECT_DOUBLE_EQ(w.lower(), -0.070);
@@ -553,21 +553,21 @@ TEST(En15302Wheel, ContinuityAtSectionBoundaries) {
 }
 
 TEST(En15302Wheel, NominalCircleAndFlangeHeight) {
-  for (auto v : {En15302Wheel::Variant::A, En15302Wheel::Variant::B, En15302Wheel::Variant::H,
-                 En15302Wheel::Variant::I}) {
+  for (auto v : {En15302Wheel::Variant::kA, En15302Wheel::Variant::kB, En15302Wheel::Variant::kH,
+                 En15302Wheel::Variant::kI}) {
     const En15302Wheel w(v);
     EXPECT_NEAR(F(w, 0.0), 0.0, 1e-4) << w.name();
     EXPECT_NEAR(F(w, -55.0), 28.0, 1e-3) << w.name();
     EXPECT_NEAR(w.slope(-0.0393), -2.7475, 1e-12) << w.name();  // flange line
   }
   // wheel A: its R345 tread arc passes through the nominal circle at s = 0 (to 1e-5 mm)
-  EXPECT_NEAR(F(En15302Wheel(En15302Wheel::Variant::A), 0.0), 0.0, 1e-5);
+  EXPECT_NEAR(F(En15302Wheel(En15302Wheel::Variant::kA), 0.0), 0.0, 1e-5);
 }
 
 // Wheel I: the flange line is derived (slope -2.7475, tangent to the R20 arc); it then meets the
 // published R14 arc at the published boundary s = -39.0486 to 5e-6 mm, which confirms it.
 TEST(En15302Wheel, WheelIDerivedFlangeLine) {
-  const En15302Wheel w(En15302Wheel::Variant::I);
+  const En15302Wheel w(En15302Wheel::Variant::kI);
   const auto& s = w.sections();
   ASSERT_EQ(s[3].begin_mm, s[2].end_mm);
   EXPECT_NEAR(s[3].begin_mm, -39.7644, 1e-4);
@@ -599,7 +599,7 @@ TEST(En15302RailA, ArcsMeetAndOrientation) {
 
 bool in_blend(const AnalyticProfile& p, double x_mm) {
   for (const Section& s : p.sections())
-    if (s.kind == Section::Kind::blend && x_mm >= s.begin_mm && x_mm <= s.end_mm) return true;
+    if (s.kind == Section::Kind::kBlend && x_mm >= s.begin_mm && x_mm <= s.end_mm) return true;
   return false;
 }
 
@@ -716,7 +716,7 @@ TEST(StandardProfileBreaks, ArcJunctionsOfS1002AndTheC4BlendsAreNot) {
 // computations do. Wheel I has kinks at s = -29.9231, 30 and 60 mm (slope jumps of 3.6e-3, 0.067
 // and 0.93 between the published sections) and tangent arc junctions at -62.7647 and -49.6625.
 TEST(StandardProfileBreaks, KinksAreNotBreaks) {
-  const En15302Wheel wheel(En15302Wheel::Variant::I);
+  const En15302Wheel wheel(En15302Wheel::Variant::kI);
   const std::vector<double> b = wheel.curvature_breaks();
   for (const double kink : {-29.9231, 30.0, 60.0})
     for (const double x : b) EXPECT_GT(std::abs(x / mm - kink), 1e-6) << kink;

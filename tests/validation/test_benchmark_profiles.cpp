@@ -70,8 +70,8 @@ void compare_with_reference(const std::string& rail_file) {
   const ProfileReadReport rail = read_profile_any(refdir() / rail_file);
   print_notes(wheel);
   print_notes(rail);
-  ASSERT_EQ(wheel.kind, ProfileKind::wheel);
-  ASSERT_EQ(rail.kind, ProfileKind::rail);
+  ASSERT_EQ(wheel.kind, ProfileKind::kWheel);
+  ASSERT_EQ(rail.kind, ProfileKind::kRail);
   const Track bench(ProfileCurve::from_points(wheel.points), ProfileCurve::from_points(rail.points),
                     pre_inclined());
   const Track ref = reference_track();
@@ -127,7 +127,7 @@ TEST(BenchmarkProfiles, S1002OnPreInclinedUic60Ban) {
 void check_places(const std::string& wheel_file, const std::string& rail_file, bool rail_csv) {
   const ProfileReadReport wheel = read_profile_any(refdir() / wheel_file);
   print_notes(wheel);
-  ASSERT_EQ(wheel.kind, ProfileKind::wheel);
+  ASSERT_EQ(wheel.kind, ProfileKind::kWheel);
   ProfileCurve rail_curve;
   TrackSetup setup;
   if (rail_csv) {
@@ -136,7 +136,7 @@ void check_places(const std::string& wheel_file, const std::string& rail_file, b
   } else {
     const ProfileReadReport rail = read_profile_any(refdir() / rail_file);
     print_notes(rail);
-    ASSERT_EQ(rail.kind, ProfileKind::rail);
+    ASSERT_EQ(rail.kind, ProfileKind::kRail);
     rail_curve = ProfileCurve::from_points(rail.points);
     setup = pre_inclined();
   }
@@ -165,7 +165,7 @@ TEST(BenchmarkProfiles, MiniProfWheelAndRail) {
   // The measured rail (no gauge-face data below its head? it is placed by gauge as any rail).
   const ProfileReadReport rail = read_profile_any(refdir() / "avg_HR.BAN");
   print_notes(rail);
-  EXPECT_EQ(rail.kind, ProfileKind::rail);
+  EXPECT_EQ(rail.kind, ProfileKind::kRail);
   const std::filesystem::path dir(WHEELSET_PROFILE_DIR);
   const Track track(ProfileCurve::from_points(read_profile_csv(dir / "S1002.csv")),
                     ProfileCurve::from_points(rail.points), TrackSetup{});
@@ -202,11 +202,11 @@ TEST(BenchmarkProfiles, PreInclinedRailsDetected) {
 
 TEST(BenchmarkProfiles, RoundTripsInEveryFormat) {
   const std::pair<ProfileFormat, std::array<const char*, 2>> formats[] = {
-      {ProfileFormat::csv, {".csv", ".csv"}},
-      {ProfileFormat::simpack, {".prw", ".prr"}},
-      {ProfileFormat::miniprof, {".whl", ".ban"}},
-      {ProfileFormat::gensys, {".wheel", ".rail"}},
-      {ProfileFormat::vampire, {".whe", ".rai"}}};
+      {ProfileFormat::kCsv, {".csv", ".csv"}},
+      {ProfileFormat::kSimpack, {".prw", ".prr"}},
+      {ProfileFormat::kMiniprof, {".whl", ".ban"}},
+      {ProfileFormat::kGensys, {".wheel", ".rail"}},
+      {ProfileFormat::kVampire, {".whe", ".rai"}}};
   const auto dir = std::filesystem::temp_directory_path() / "wheelset_test_benchmark_profiles";
   std::filesystem::create_directories(dir);
   int files = 0;
@@ -217,7 +217,7 @@ TEST(BenchmarkProfiles, RoundTripsInEveryFormat) {
     const ProfileReadReport original = read_profile_any(refdir() / file);
     for (const auto& [format, exts] : formats) {
       const auto path =
-          dir / (std::string(file) + exts[original.kind == ProfileKind::wheel ? 0 : 1]);
+          dir / (std::string(file) + exts[original.kind == ProfileKind::kWheel ? 0 : 1]);
       write_profile(path, original.points, original.kind, format,
                     {"round trip of " + std::string(file)});
       ProfileFormatOptions options;

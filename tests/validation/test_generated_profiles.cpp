@@ -46,17 +46,17 @@ const std::vector<Expected>& expected_files() {
       {"UIC60.csv", "y_mm", "z_mm", [] { return std::make_shared<standard::Rail60E1>(); }},
       {"UIC60_10228.csv", "y_mm", "z_mm",
        [] {
-         return std::make_shared<standard::Rail60E1>(standard::Rail60E1::Layout::Junction10_228);
+         return std::make_shared<standard::Rail60E1>(standard::Rail60E1::Layout::kJunction10_228);
        }},
       {"UIC54.csv", "y_mm", "z_mm", [] { return std::make_shared<standard::Rail54E1>(); }},
       {"EN15302_WheelA.csv", "s_mm", "F_mm",
-       [] { return std::make_shared<En15302Wheel>(En15302Wheel::Variant::A); }},
+       [] { return std::make_shared<En15302Wheel>(En15302Wheel::Variant::kA); }},
       {"EN15302_WheelB.csv", "s_mm", "F_mm",
-       [] { return std::make_shared<En15302Wheel>(En15302Wheel::Variant::B); }},
+       [] { return std::make_shared<En15302Wheel>(En15302Wheel::Variant::kB); }},
       {"EN15302_WheelH.csv", "s_mm", "F_mm",
-       [] { return std::make_shared<En15302Wheel>(En15302Wheel::Variant::H); }},
+       [] { return std::make_shared<En15302Wheel>(En15302Wheel::Variant::kH); }},
       {"EN15302_WheelI.csv", "s_mm", "F_mm",
-       [] { return std::make_shared<En15302Wheel>(En15302Wheel::Variant::I); }},
+       [] { return std::make_shared<En15302Wheel>(En15302Wheel::Variant::kI); }},
       {"EN15302_RailA.csv", "y_mm", "z_mm",
        [] { return std::make_shared<standard::En15302RailA>(); }},
   };
@@ -233,7 +233,7 @@ TEST(CommittedProfiles, S1002IsTheBlendedProfile) {
   ASSERT_TRUE(fs::exists(path)) << path;
   const CsvFile f = parse(path);
   const standard::S1002Wheel blended;
-  const standard::S1002Wheel published(standard::S1002Wheel::Variant::Published);
+  const standard::S1002Wheel published(standard::S1002Wheel::Variant::kPublished);
   ASSERT_EQ(blended.blends().size(), 2u);
   std::string header;
   for (const auto& c : f.comments) header += c + "\n";
@@ -296,7 +296,7 @@ TEST(StandardTables, RailAMatchesEn15302Table) {
 
 TEST(StandardTables, WheelAMatchesEn15302Table) {
   expect_matches_table(
-      standard::En15302Wheel(standard::En15302Wheel::Variant::A),
+      standard::En15302Wheel(standard::En15302Wheel::Variant::kA),
       fs::path(WHEELSET_SHARED_DIR) / "refdata/en15302-2021/WheelA_tableI.1_1mm.csv", 1.0, 1e-4);
 }
 

@@ -92,8 +92,8 @@ TEST(MeasuredProfiles, MiniProfPairHasPlausibleRadii) {
       !std::filesystem::exists(refdir() / "avg_HR.BAN"))
     GTEST_SKIP() << "refdata not present in " << refdir();
   ProfileFormatOptions wo, ro;
-  wo.kind = ProfileKind::wheel;
-  ro.kind = ProfileKind::rail;
+  wo.kind = ProfileKind::kWheel;
+  ro.kind = ProfileKind::kRail;
   const ProfilePoints wheel = read_profile_any(refdir() / "avg_wheel.whl", wo).points;
   const ProfilePoints rail = read_profile_any(refdir() / "avg_HR.BAN", ro).points;
   EXPECT_FALSE(estimate_noise(wheel).is_generated());

@@ -51,11 +51,11 @@ inline ProfileFormat detect_profile_format(std::string_view text, const std::str
   }
   const std::string ext = detail::formats::lower_ext(std::filesystem::path(source));
   const std::pair<const char*, ProfileFormat> by_ext[] = {
-      {".prw", ProfileFormat::simpack},  {".prr", ProfileFormat::simpack},
-      {".ban", ProfileFormat::miniprof}, {".whl", ProfileFormat::miniprof},
-      {".wheel", ProfileFormat::gensys}, {".rail", ProfileFormat::gensys},
-      {".whe", ProfileFormat::vampire},  {".rai", ProfileFormat::vampire},
-      {".csv", ProfileFormat::csv}};
+      {".prw", ProfileFormat::kSimpack},  {".prr", ProfileFormat::kSimpack},
+      {".ban", ProfileFormat::kMiniprof}, {".whl", ProfileFormat::kMiniprof},
+      {".wheel", ProfileFormat::kGensys}, {".rail", ProfileFormat::kGensys},
+      {".whe", ProfileFormat::kVampire},  {".rai", ProfileFormat::kVampire},
+      {".csv", ProfileFormat::kCsv}};
   for (const auto& [e, f] : by_ext)
     if (ext == e) {
       say("format from the extension " + ext);
@@ -67,24 +67,24 @@ inline ProfileFormat detect_profile_format(std::string_view text, const std::str
     const std::string where = " detected from the content (line " + std::to_string(k + 1) + ")";
     if (line == "point.begin" || line == "spline.begin") {
       say("SIMPACK format" + where);
-      return ProfileFormat::simpack;
+      return ProfileFormat::kSimpack;
     }
     if ((k == 0 && line.substr(0, 8) == "MINIPROF") ||
         detail::trim_blanks(lines[k]).substr(0, 10) == "ColumnDef=") {
       say("MiniProf format" + where);
-      return ProfileFormat::miniprof;
+      return ProfileFormat::kMiniprof;
     }
     const auto f = detail::formats::split_free(line);
     if (!f.empty()) {
       const std::string word = detail::formats::upper(f.front());
       if (word == "WHEELPROFILE" || word == "RAILPROFILE") {
         say("Vampire format" + where);
-        return ProfileFormat::vampire;
+        return ProfileFormat::kVampire;
       }
     }
   }
   say("no other format recognised: read as the project's CSV");
-  return ProfileFormat::csv;
+  return ProfileFormat::kCsv;
 }
 
 // Parses a profile held in `text`, in any supported format (detect_profile_format), and checks
@@ -98,22 +98,22 @@ inline ProfileReadReport parse_profile_any(std::string_view text, const std::str
   const ProfileFormat format = detect_profile_format(text, source, options, &why);
   ProfileReadReport r;
   switch (format) {
-    case ProfileFormat::simpack:
+    case ProfileFormat::kSimpack:
       r = parse_simpack_profile(text, source, options);
       break;
-    case ProfileFormat::miniprof:
+    case ProfileFormat::kMiniprof:
       r = parse_miniprof_profile(text, source, options);
       break;
-    case ProfileFormat::gensys:
+    case ProfileFormat::kGensys:
       r = parse_gensys_profile(text, source, options);
       break;
-    case ProfileFormat::vampire:
+    case ProfileFormat::kVampire:
       r = parse_vampire_profile(text, source, options);
       break;
-    case ProfileFormat::csv: {
+    case ProfileFormat::kCsv: {
       std::istringstream in{std::string(text)};
       r.points = parse_profile_csv(in, source, CsvOptions{1e-3, options.min_points});
-      r.kind = options.kind.value_or(ProfileKind::wheel);
+      r.kind = options.kind.value_or(ProfileKind::kWheel);
       r.format = "CSV";
       r.notes.push_back("project CSV (profile_io.hpp): already in the project's conventions, mm");
       if (options.kind)
@@ -124,7 +124,7 @@ inline ProfileReadReport parse_profile_any(std::string_view text, const std::str
     }
   }
   r.notes.insert(r.notes.begin(), why);
-  if (r.kind == ProfileKind::rail) {
+  if (r.kind == ProfileKind::kRail) {
     const RailTilt t = estimate_rail_tilt(r.points);
     if (!t.determined)
       r.notes.push_back(

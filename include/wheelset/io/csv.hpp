@@ -85,21 +85,21 @@ inline std::string_view trim_blanks(std::string_view s) {
   return s;
 }
 
-enum class NumberStatus { ok, not_a_number, out_of_range };
+enum class NumberStatus { kOk, kNotANumber, kOutOfRange };
 
 // Parses the whole of `text` as a double (locale-independent), with an optional leading '+'.
 inline NumberStatus parse_number(std::string_view text, double& value) {
   if (!text.empty() && text.front() == '+') {
     text.remove_prefix(1);
     if (!text.empty() && (text.front() == '+' || text.front() == '-'))
-      return NumberStatus::not_a_number;
+      return NumberStatus::kNotANumber;
   }
-  if (text.empty()) return NumberStatus::not_a_number;
+  if (text.empty()) return NumberStatus::kNotANumber;
   const char* const end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec == std::errc::invalid_argument || ptr != end) return NumberStatus::not_a_number;
-  if (ec == std::errc::result_out_of_range) return NumberStatus::out_of_range;
-  return NumberStatus::ok;
+  if (ec == std::errc::invalid_argument || ptr != end) return NumberStatus::kNotANumber;
+  if (ec == std::errc::result_out_of_range) return NumberStatus::kOutOfRange;
+  return NumberStatus::kOk;
 }
 
 // True if `field` would be a number with its one comma read as a decimal point ("1,5").
@@ -110,7 +110,7 @@ inline bool is_decimal_comma_number(std::string_view field) {
   std::string dotted(field);
   dotted[comma] = '.';
   double ignored = 0.0;
-  return parse_number(dotted, ignored) == NumberStatus::ok;
+  return parse_number(dotted, ignored) == NumberStatus::kOk;
 }
 
 // Whitespace-separated fields (runs of blanks count as one).
@@ -211,7 +211,7 @@ inline ProfilePoints parse_profile_csv(std::istream& in, const std::string& sour
         std::replace(list.begin(), list.end(), ',', ' ');
         for (const std::string_view field : detail::split_whitespace(list)) {
           double v = 0.0;
-          if (detail::parse_number(field, v) != detail::NumberStatus::ok || !std::isfinite(v))
+          if (detail::parse_number(field, v) != detail::NumberStatus::kOk || !std::isfinite(v))
             throw InputError(source_name, line_no,
                              "break value '" + std::string(field) +
                                  "' is not a number: write '# breaks:' followed by lateral "
@@ -232,7 +232,7 @@ inline ProfilePoints parse_profile_csv(std::istream& in, const std::string& sour
     bool any_number = false;
     for (std::size_t k = 0; k < fields.size(); ++k) {
       status[k] = detail::parse_number(fields[k], values[k]);
-      if (status[k] != detail::NumberStatus::not_a_number ||
+      if (status[k] != detail::NumberStatus::kNotANumber ||
           detail::is_decimal_comma_number(fields[k]))
         any_number = true;
     }
@@ -259,7 +259,7 @@ inline ProfilePoints parse_profile_csv(std::istream& in, const std::string& sour
     for (std::size_t k = 0; k < 2; ++k) {
       const std::string field(fields[k]);
       const std::string column = "column " + std::to_string(k + 1);
-      if (status[k] == detail::NumberStatus::not_a_number) {
+      if (status[k] == detail::NumberStatus::kNotANumber) {
         std::string hint;
         if (detail::is_decimal_comma_number(field))
           hint = " (a decimal comma is not accepted)";
@@ -270,7 +270,7 @@ inline ProfilePoints parse_profile_csv(std::istream& in, const std::string& sour
                              ": write plain decimal numbers with a '.', such as 12.5, -0.75 or "
                              "1.2e-3");
       }
-      if (status[k] == detail::NumberStatus::out_of_range)
+      if (status[k] == detail::NumberStatus::kOutOfRange)
         throw InputError(
             source_name, line_no,
             column + " value '" + field + "' is out of the range of a double: check the number");

@@ -19,18 +19,18 @@
 
 namespace wheelset {
 
-enum class ProfileKind { wheel, rail };
-enum class ProfileFormat { csv, simpack, miniprof, gensys, vampire };
+enum class ProfileKind { kWheel, kRail };
+enum class ProfileFormat { kCsv, kSimpack, kMiniprof, kGensys, kVampire };
 
 inline const char* profile_format_name(ProfileFormat f) {
   switch (f) {
-    case ProfileFormat::simpack:
+    case ProfileFormat::kSimpack:
       return "SIMPACK";
-    case ProfileFormat::miniprof:
+    case ProfileFormat::kMiniprof:
       return "MiniProf";
-    case ProfileFormat::gensys:
+    case ProfileFormat::kGensys:
       return "GENSYS";
-    case ProfileFormat::vampire:
+    case ProfileFormat::kVampire:
       return "Vampire";
     default:
       return "CSV";
@@ -39,7 +39,7 @@ inline const char* profile_format_name(ProfileFormat f) {
 
 struct ProfileReadReport {
   ProfilePoints points;  // normalised, metres, lateral strictly increasing
-  ProfileKind kind = ProfileKind::wheel;
+  ProfileKind kind = ProfileKind::kWheel;
   std::string format;  // "SIMPACK", "MiniProf", "MiniProf 101", "GENSYS", "Vampire", "CSV"
   std::vector<std::string> notes;  // what was applied and dropped, in order
 };

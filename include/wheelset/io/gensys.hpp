@@ -54,10 +54,10 @@ inline ProfileReadReport parse_gensys_profile(std::string_view text, const std::
                            "start with '#'): check the row");
     const double y = parse_value(source, line_no, f[0], "Y value");
     const double z = parse_value(source, line_no, f[1], "Z value");
-    p.push_back({-y * 1e-3, (kind == ProfileKind::wheel ? z : -z) * 1e-3, line_no});
+    p.push_back({-y * 1e-3, (kind == ProfileKind::kWheel ? z : -z) * 1e-3, line_no});
   }
   notes.push_back("units: mm");
-  notes.push_back(kind == ProfileKind::wheel
+  notes.push_back(kind == ProfileKind::kWheel
                       ? "wheel: GENSYS Y points toward the track centre (flange), Z down: s = -Y, "
                         "F = Z; origin on the nominal running circle (taping line)"
                       : "rail: GENSYS Y points toward the track centre (gauge side), Z down: "

@@ -142,25 +142,25 @@ inline ProfileReadReport parse_miniprof_profile(std::string_view text, const std
                     " data row(s) starting with '\"' (first at line " +
                     std::to_string(first_skipped) + ")");
   notes.push_back("units: mm");
-  ProfileKind kind = ProfileKind::rail;
+  ProfileKind kind = ProfileKind::kRail;
   const std::string ext = detail::formats::lower_ext(path);
   if (options.kind) {
     kind = *options.kind;
     notes.push_back("kind given by the caller");
   } else if (ext == ".whl") {
-    kind = ProfileKind::wheel;
+    kind = ProfileKind::kWheel;
     notes.push_back("wheel (extension .whl)");
   } else if (ext == ".ban") {
     notes.push_back("rail (extension .ban)");
   } else if (wheel_hint) {
-    kind = ProfileKind::wheel;
+    kind = ProfileKind::kWheel;
     notes.push_back("wheel (Sd/Sh/qR line in the header)");
   } else {
     throw InputError(file, 0,
                      "cannot tell wheel from rail (extension neither .whl nor .ban): say which "
                      "(ProfileFormatOptions::kind)");
   }
-  if (p.size() >= 2 && kind == ProfileKind::rail) {
+  if (p.size() >= 2 && kind == ProfileKind::kRail) {
     for (auto& q : p) q.x = -q.x;
     notes.push_back("rail: MiniProf X points toward the gauge side, y = -X");
     // Up or down: the top of the head is the vertical extreme next to the middle of the range.
@@ -178,7 +178,7 @@ inline ProfileReadReport parse_miniprof_profile(std::string_view text, const std
     } else {
       notes.push_back("rail: Y points up, z = Y");
     }
-  } else if (kind == ProfileKind::wheel) {
+  } else if (kind == ProfileKind::kWheel) {
     notes.push_back("wheel: s = X, F = Y (toward larger radius)");
   }
   return detail::formats::finish_profile(std::move(p), kind, file,

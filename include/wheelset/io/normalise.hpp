@@ -179,7 +179,7 @@ inline ProfileReadReport finish_profile(std::vector<RawPoint> p, ProfileKind kin
   }
   auto by_z = [](const RawPoint& a, const RawPoint& b) { return a.z < b.z; };
   std::size_t anchor = 0;
-  if (kind == ProfileKind::wheel) {
+  if (kind == ProfileKind::kWheel) {
     const auto [lo_it, hi_it] = std::minmax_element(
         p.begin(), p.end(), [](const RawPoint& a, const RawPoint& b) { return a.x < b.x; });
     const double xmin = lo_it->x, xmax = hi_it->x;
@@ -214,7 +214,7 @@ inline ProfileReadReport finish_profile(std::vector<RawPoint> p, ProfileKind kin
   } else {
     anchor = static_cast<std::size_t>(std::max_element(p.begin(), p.end(), by_z) - p.begin());
   }
-  if (kind == ProfileKind::rail) {
+  if (kind == ProfileKind::kRail) {
     // The gauge face is measured deeper than the field side: warn if the +y end is deeper.
     const auto [lo_it, hi_it] = std::minmax_element(
         p.begin(), p.end(), [](const RawPoint& a, const RawPoint& b) { return a.x < b.x; });
@@ -225,7 +225,7 @@ inline ProfileReadReport finish_profile(std::vector<RawPoint> p, ProfileKind kin
   }
   const std::vector<RawPoint> kept =
       trim_monotone(p, anchor, options.fold_noise,
-                    kind == ProfileKind::wheel ? "taping line" : "top of the head", notes);
+                    kind == ProfileKind::kWheel ? "taping line" : "top of the head", notes);
   if (kept.size() < min_points)
     throw InputError(file, p[anchor].line,
                      "only " + std::to_string(kept.size()) +
@@ -247,7 +247,7 @@ inline ProfileReadReport finish_profile(std::vector<RawPoint> p, ProfileKind kin
     report.points.vertical.push_back(q.z);
     report.points.lines.push_back(q.line);
   }
-  if (kind == ProfileKind::wheel) {
+  if (kind == ProfileKind::kWheel) {
     // Report F at the taping line (the rolling radius there is r0 + F(0)).
     const auto& s = report.points.lateral;
     if (s.front() <= 0.0 && s.back() >= 0.0) {
@@ -385,7 +385,7 @@ inline void check_conventions(const ProfileReadReport& r, std::vector<std::strin
   const ProfilePoints& p = r.points;
   const std::size_t n = p.size();
   if (n < 2) return;
-  if (r.kind == ProfileKind::wheel) {
+  if (r.kind == ProfileKind::kWheel) {
     const auto [lo, hi] = std::minmax_element(p.vertical.begin(), p.vertical.end());
     std::vector<double> zs = p.vertical;
     std::nth_element(zs.begin(), zs.begin() + static_cast<std::ptrdiff_t>(n / 2), zs.end());

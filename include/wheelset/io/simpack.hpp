@@ -61,7 +61,7 @@ inline ProfileReadReport parse_simpack_profile(std::string_view text, const std:
   double dist_min = 0.0, shift_y = 0.0, shift_z = 0.0, rotate = 0.0, len_f = 1000.0, ang_f = 1.0;
   double bymin = 1.0, bymax = 0.0, bzmin = 1.0, bzmax = 0.0;
   bool mirror_y = false, mirror_z = false, inversion = false, len_f_given = false;
-  enum class Block { none, header, spline, points } block = Block::none;
+  enum class Block { kNone, kHeader, kSpline, kPoints } block = Block::kNone;
   std::vector<detail::formats::RawPoint> p;
   bool seen_points = false, seen_end = false;
   int line_no = 0;
@@ -69,9 +69,9 @@ inline ProfileReadReport parse_simpack_profile(std::string_view text, const std:
     ++line_no;
     const std::string_view line = detail::formats::strip_comment(raw, '!');
     if (line.empty()) continue;
-    if (block == Block::points) {
+    if (block == Block::kPoints) {
       if (line == "point.end") {
-        block = Block::spline;
+        block = Block::kSpline;
         seen_end = true;
         continue;
       }
@@ -87,23 +87,23 @@ inline ProfileReadReport parse_simpack_profile(std::string_view text, const std:
       continue;
     }
     if (line == "header.begin") {
-      block = Block::header;
+      block = Block::kHeader;
       continue;
     }
     if (line == "header.end" || line == "spline.end") {
-      block = Block::none;
+      block = Block::kNone;
       continue;
     }
     if (line == "spline.begin") {
-      block = Block::spline;
+      block = Block::kSpline;
       continue;
     }
     if (line == "point.begin") {
-      if (block != Block::spline)
+      if (block != Block::kSpline)
         throw InputError(file, line_no,
                          "point.begin outside a spline.begin ... spline.end block: check the "
                          "file structure");
-      block = Block::points;
+      block = Block::kPoints;
       seen_points = true;
       continue;
     }
@@ -122,18 +122,18 @@ inline ProfileReadReport parse_simpack_profile(std::string_view text, const std:
         throw InputError(file, line_no, key + " must be 0 or 1, not " + std::string(value));
       return v == 1.0;
     };
-    if (block == Block::header) {
+    if (block == Block::kHeader) {
       if (key == "type") {
         const double t = number();
         if (t != 0.0 && t != 1.0)
           throw InputError(file, line_no,
                            "type must be 0 (rail) or 1 (wheel), not " + std::string(value));
-        kind = t == 1.0 ? ProfileKind::wheel : ProfileKind::rail;
+        kind = t == 1.0 ? ProfileKind::kWheel : ProfileKind::kRail;
         type_line = line_no;
       }
       continue;  // version and others: not needed
     }
-    if (block != Block::spline) continue;
+    if (block != Block::kSpline) continue;
     if (key == "point.dist.min")
       dist_min = number();
     else if (key == "shift.y")
@@ -179,14 +179,14 @@ inline ProfileReadReport parse_simpack_profile(std::string_view text, const std:
     notes.push_back("kind given by the caller");
   } else if (kind) {
     notes.push_back(std::string("type = ") +
-                    (*kind == ProfileKind::wheel ? "1 (wheel)" : "0 (rail)") + " (line " +
+                    (*kind == ProfileKind::kWheel ? "1 (wheel)" : "0 (rail)") + " (line " +
                     std::to_string(type_line) + ")");
   } else {
     const std::string ext = detail::formats::lower_ext(path);
     if (ext == ".prw")
-      kind = ProfileKind::wheel;
+      kind = ProfileKind::kWheel;
     else if (ext == ".prr")
-      kind = ProfileKind::rail;
+      kind = ProfileKind::kRail;
     else
       throw InputError(file, 0,
                        "no 'type' in the header and the extension is neither .prw nor .prr: "
@@ -257,7 +257,7 @@ inline ProfileReadReport parse_simpack_profile(std::string_view text, const std:
                   (len_f_given ? "" : " (default)") + ": metres = value / " +
                   detail::format_exact(len_f));
   // SIMPACK z points down.
-  if (*kind == ProfileKind::rail) {
+  if (*kind == ProfileKind::kRail) {
     for (auto& q : p) q.z = -q.z;
     notes.push_back("rail: SIMPACK z points down, z_up = -z; gauge side kept at negative y");
   } else {

@@ -73,7 +73,7 @@ inline ProfileReadReport parse_vampire_profile(std::string_view text, const std:
       const std::string word = detail::formats::upper(f.front());
       if (word == "WHEELPROFILE" || word == "RAILPROFILE") {
         header_line = line_no;
-        kind = word == "WHEELPROFILE" ? ProfileKind::wheel : ProfileKind::rail;
+        kind = word == "WHEELPROFILE" ? ProfileKind::kWheel : ProfileKind::kRail;
       } else if (title.size() < 200) {
         title += (title.empty() ? "" : " / ") + std::string(line.substr(0, 200));
       }
@@ -137,7 +137,7 @@ inline ProfileReadReport parse_vampire_profile(std::string_view text, const std:
     kind = options.kind;
     notes.push_back("kind given by the caller");
   } else {
-    notes.push_back(std::string(*kind == ProfileKind::wheel ? "WHEELPROFILE" : "RAILPROFILE") +
+    notes.push_back(std::string(*kind == ProfileKind::kWheel ? "WHEELPROFILE" : "RAILPROFILE") +
                     " (line " + std::to_string(header_line) + ")");
   }
   if (!ignored.empty()) {
@@ -169,7 +169,7 @@ inline ProfileReadReport parse_vampire_profile(std::string_view text, const std:
         " columns" + (options.side ? ", side given by the caller" : ", the default") +
         "); the sides differ by up to " + detail::format_mm(side_difference * 1e-3) + " mm");
   notes.push_back("units: mm; assumed axes: lateral toward the field side, vertical downward");
-  if (p.size() >= 2 && *kind == ProfileKind::wheel) {
+  if (p.size() >= 2 && *kind == ProfileKind::kWheel) {
     // Vertical sense from the shape: the flange is far from the tread's median radius.
     std::vector<double> zs;
     for (const auto& q : p) zs.push_back(q.z);

@@ -52,7 +52,7 @@ inline std::string format_profile(const ProfilePoints& points, ProfileKind kind,
                        "not written: point " + std::to_string(i) + " of the profile is not finite");
   std::ostringstream out;
   out.imbue(std::locale::classic());
-  const bool wheel = kind == ProfileKind::wheel;
+  const bool wheel = kind == ProfileKind::kWheel;
   std::vector<std::string> comment_lines;
   for (const auto& c : comments) {
     std::istringstream in(c);
@@ -67,12 +67,12 @@ inline std::string format_profile(const ProfilePoints& points, ProfileKind kind,
       write_row(points.lateral[i] * 1e3, points.vertical[i] * 1e3);
   };
   switch (format) {
-    case ProfileFormat::csv:
+    case ProfileFormat::kCsv:
       for (const auto& c : comment_lines) out << (c.empty() ? "#" : "# " + c) << '\n';
       out << "lateral_mm,vertical_mm\n";
       rows([&](double y, double z) { out << y << ',' << z << '\n'; });
       break;
-    case ProfileFormat::simpack:
+    case ProfileFormat::kSimpack:
       for (const auto& c : comment_lines) out << "! " << c << '\n';
       out << "header.begin\n  version = 1\n  type = " << (wheel ? 1 : 0)
           << "   ! 0 = rail, 1 = wheel\nheader.end\nspline.begin\n  units.len.f = 1000.\n"
@@ -80,7 +80,7 @@ inline std::string format_profile(const ProfilePoints& points, ProfileKind kind,
       rows([&](double y, double z) { out << "    " << y << ' ' << (wheel ? z : -z) << '\n'; });
       out << "  point.end\nspline.end\n";
       break;
-    case ProfileFormat::miniprof: {
+    case ProfileFormat::kMiniprof: {
       std::string filename = std::filesystem::path(points.source).filename().string();
       std::erase_if(filename, [](char c) { return c == '\n' || c == '\r'; });
       out << "Filename=" << filename << '\n';
@@ -89,13 +89,13 @@ inline std::string format_profile(const ProfilePoints& points, ProfileKind kind,
       rows([&](double y, double z) { out << (wheel ? y : -y) << ' ' << z << '\n'; });
       break;
     }
-    case ProfileFormat::gensys:
+    case ProfileFormat::kGensys:
       for (const auto& c : comment_lines) out << (c.empty() ? "#" : "# " + c) << '\n';
       out << (wheel ? "# GENSYS wheel profile: Y toward the track centre, Z down, mm\n"
                     : "# GENSYS rail profile: Y toward the track centre, Z down, mm\n");
       rows([&](double y, double z) { out << -y << ' ' << (wheel ? z : -z) << '\n'; });
       break;
-    case ProfileFormat::vampire: {
+    case ProfileFormat::kVampire: {
       if (comment_lines.empty()) comment_lines.push_back(wheel ? "wheel profile" : "rail profile");
       for (const auto& c : comment_lines) out << (c.empty() ? "-" : c) << '\n';
       out << (wheel ? "WHEELPROFILE\n" : "RAILPROFILE\n");

@@ -41,9 +41,9 @@ namespace wheelset::standard {
 // end with value and derivatives up to the 4th continuous (C4, what the quintic spline of the
 // samples can follow).
 struct Section {
-  enum class Kind { polynomial, arc, blend };
+  enum class Kind { kPolynomial, kArc, kBlend };
 
-  Kind kind = Kind::polynomial;
+  Kind kind = Kind::kPolynomial;
   double begin_mm = 0.0;
   double end_mm = 0.0;
   std::vector<double> coefficients;  // polynomial: c0, c1, ... (ascending powers of x in mm)
@@ -55,7 +55,7 @@ struct Section {
 
   static Section polynomial(double begin, double end, std::vector<double> c) {
     Section s;
-    s.kind = Kind::polynomial;
+    s.kind = Kind::kPolynomial;
     s.begin_mm = begin;
     s.end_mm = end;
     s.coefficients = std::move(c);
@@ -63,7 +63,7 @@ struct Section {
   }
   static Section arc(double begin, double end, double xc, double zc, double radius, int branch) {
     Section s;
-    s.kind = Kind::arc;
+    s.kind = Kind::kArc;
     s.begin_mm = begin;
     s.end_mm = end;
     s.centre_lateral_mm = xc;
@@ -79,8 +79,8 @@ struct Section {
   static Section blend(const Section& left, const Section& right, double begin, double end) {
     if (!(end > begin)) throw InputError("blend window is empty or reversed");
     for (const Section* part : {&left, &right}) {
-      if (part->kind == Kind::blend) throw InputError("a blend cannot blend another blend");
-      if (part->kind == Kind::arc) {
+      if (part->kind == Kind::kBlend) throw InputError("a blend cannot blend another blend");
+      if (part->kind == Kind::kArc) {
         const double r2 = part->radius_mm * part->radius_mm;
         for (double x : {begin, end}) {
           const double u = x - part->centre_lateral_mm;
@@ -92,7 +92,7 @@ struct Section {
       }
     }
     Section s;
-    s.kind = Kind::blend;
+    s.kind = Kind::kBlend;
     s.begin_mm = begin;
     s.end_mm = end;
     s.blended = {left, right};
@@ -133,8 +133,8 @@ struct Section {
   }
 
   double height_mm(double x) const {
-    if (kind == Kind::arc) return centre_vertical_mm + branch * std::sqrt(arc_radicand(x));
-    if (kind == Kind::blend) {
+    if (kind == Kind::kArc) return centre_vertical_mm + branch * std::sqrt(arc_radicand(x));
+    if (kind == Kind::kBlend) {
       const double b = smoothstep(blend_parameter(x));
       return (1.0 - b) * blended[0].height_mm(x) + b * blended[1].height_mm(x);
     }
@@ -144,8 +144,8 @@ struct Section {
   }
   // dz/dx (dimensionless); ±infinity at a vertical tangent of an arc.
   double slope(double x) const {
-    if (kind == Kind::arc) return -branch * (x - centre_lateral_mm) / std::sqrt(arc_radicand(x));
-    if (kind == Kind::blend) {  // product rule: (1 - b) zl' + b zr' + b' (zr - zl)
+    if (kind == Kind::kArc) return -branch * (x - centre_lateral_mm) / std::sqrt(arc_radicand(x));
+    if (kind == Kind::kBlend) {  // product rule: (1 - b) zl' + b zr' + b' (zr - zl)
       const double t = blend_parameter(x), b = smoothstep(t);
       const double db = smoothstep(t, 1) / (end_mm - begin_mm);
       const Section &l = blended[0], &r = blended[1];
@@ -157,11 +157,11 @@ struct Section {
   }
   // d2z/dx2 in 1/mm.
   double second_derivative_mm(double x) const {
-    if (kind == Kind::arc) {
+    if (kind == Kind::kArc) {
       const double q = arc_radicand(x);
       return -branch * radius_mm * radius_mm / (q * std::sqrt(q));
     }
-    if (kind == Kind::blend) {  // (1 - b) zl'' + b zr'' + 2 b' (zr' - zl') + b'' (zr - zl)
+    if (kind == Kind::kBlend) {  // (1 - b) zl'' + b zr'' + 2 b' (zr' - zl') + b'' (zr - zl)
       const double t = blend_parameter(x), b = smoothstep(t), w = end_mm - begin_mm;
       const double db = smoothstep(t, 1) / w, d2b = smoothstep(t, 2) / (w * w);
       const Section &l = blended[0], &r = blended[1];
@@ -325,7 +325,7 @@ class AnalyticProfile {
   static std::vector<double> interior_points(const Section& s, double h) {
     const double a = s.begin_mm, b = s.end_mm;
     std::vector<double> out;
-    if (s.kind == Section::Kind::arc) {
+    if (s.kind == Section::Kind::kArc) {
       const auto angle = [&](double x) {
         return std::atan2(s.height_mm(x) - s.centre_vertical_mm, x - s.centre_lateral_mm);
       };
@@ -336,7 +336,7 @@ class AnalyticProfile {
                       s.radius_mm * std::cos(ta + (tb - ta) * static_cast<double>(k) / n));
       return out;
     }
-    if (s.kind == Section::Kind::polynomial && s.coefficients.size() <= 2) {  // straight line
+    if (s.kind == Section::Kind::kPolynomial && s.coefficients.size() <= 2) {  // straight line
       const double c1 = s.coefficients.size() == 2 ? s.coefficients[1] : 0.0;
       const auto n = static_cast<long>(std::ceil((b - a) * std::sqrt(1.0 + c1 * c1) / h));
       for (long k = 1; k < n; ++k) out.push_back(a + (b - a) * static_cast<double>(k) / n);
@@ -443,8 +443,8 @@ inline std::vector<Section> blend_value_jumps(const std::vector<Section>& sectio
 // flange-root polynomial C) and +3.65e-5 mm at s = -26 (flange root C / tread polynomial B), and
 // below 1e-6 mm at the other junctions. Slopes are continuous to 8e-6 (at -35) or better.
 //
-// Variant::Published is exactly the published sections A-H, value jumps included.
-// Variant::Blended (the default, and what wheelset-profiles writes to profiles/S1002.csv) removes
+// Variant::kPublished is exactly the published sections A-H, value jumps included.
+// Variant::kBlended (the default, and what wheelset-profiles writes to profiles/S1002.csv) removes
 // the two jumps: over the windows [-37, -33] and [-28, -24] mm (j -+ w, w = 2 mm) the profile is
 // the C4 blend (1 - b(t)) F_left(s) + b(t) F_right(s), t = (s - j + w) / (2w), of the two
 // neighbouring published formulas, each extended across the whole window (Section::blend, b the
@@ -467,25 +467,25 @@ inline std::vector<Section> blend_value_jumps(const std::vector<Section>& sectio
 // window, 5 mm of C between the windows untouched) and leaves [-33, -28] exactly as published.
 class S1002Wheel : public AnalyticProfile {
  public:
-  enum class Variant { Blended, Published };
+  enum class Variant { kBlended, kPublished };
 
   static constexpr double kBlendHalfWidthMm = 2.0;  // w
   static constexpr double kJumpThresholdMm = 1e-6;  // junctions that jump more are blended
 
-  explicit S1002Wheel(Variant variant = Variant::Blended)
+  explicit S1002Wheel(Variant variant = Variant::kBlended)
       : AnalyticProfile(
-            variant == Variant::Blended ? "S1002 wheel (EN 13715 / UIC 510-2), value jumps blended"
-                                        : "S1002 wheel (EN 13715 / UIC 510-2), published sections",
-            variant == Variant::Blended
+            variant == Variant::kBlended ? "S1002 wheel (EN 13715 / UIC 510-2), value jumps blended"
+                                         : "S1002 wheel (EN 13715 / UIC 510-2), published sections",
+            variant == Variant::kBlended
                 ? blend_value_jumps(published_sections(), kBlendHalfWidthMm, kJumpThresholdMm)
                 : published_sections()),
         variant_(variant) {
-    if (variant == Variant::Blended)
+    if (variant == Variant::kBlended)
       blend_value_jumps(published_sections(), kBlendHalfWidthMm, kJumpThresholdMm, &blends_);
   }
 
   Variant variant() const { return variant_; }
-  // The blends that replaced the published value jumps (empty for Variant::Published).
+  // The blends that replaced the published value jumps (empty for Variant::kPublished).
   const std::vector<JunctionBlend>& blends() const { return blends_; }
 
   // Sections A-H exactly as published (from the wheel back face to the outer bevel).
@@ -561,20 +561,20 @@ inline std::vector<Section> un_inclined_rail_head(double y1, double y2) {
 // 60E1 (UIC60) rail head, EN 13674-1, un-inclined; y lateral (positive toward the field side),
 // z up, origin on the axis at the top of the head; from y = -36.29 to +36.29 mm (the 1:20 flanks
 // down to z = -20 mm), head width 72.0 mm at the R13/flank tangency.
-// Layout::Junction10_5: the R300/R80 junction at ±10.5, R80/R13 at ±25.98797 (the layout of EN
-// 15302 rail A, the Manchester benchmark and GENSYS); Layout::Junction10_228: ±10.228 / ±26.0265
+// Layout::kJunction10_5: the R300/R80 junction at ±10.5, R80/R13 at ±25.98797 (the layout of EN
+// 15302 rail A, the Manchester benchmark and GENSYS); Layout::kJunction10_228: ±10.228 / ±26.0265
 // (a transcription of EN 13674-1:2017). See detail::un_inclined_rail_head for the construction;
 // it reproduces the published centres and tangency points to 2e-5 mm.
 class Rail60E1 : public AnalyticProfile {
  public:
-  enum class Layout { Junction10_5, Junction10_228 };
+  enum class Layout { kJunction10_5, kJunction10_228 };
 
-  explicit Rail60E1(Layout layout = Layout::Junction10_5)
-      : AnalyticProfile(layout == Layout::Junction10_5
+  explicit Rail60E1(Layout layout = Layout::kJunction10_5)
+      : AnalyticProfile(layout == Layout::kJunction10_5
                             ? "60E1 (UIC60) rail, EN 13674-1, R300/R80 junction at +-10.5 mm"
                             : "60E1 (UIC60) rail, EN 13674-1:2017, R300/R80 junction at "
                               "+-10.228 mm",
-                        layout == Layout::Junction10_5
+                        layout == Layout::kJunction10_5
                             ? detail::un_inclined_rail_head(10.5, 25.98797)
                             : detail::un_inclined_rail_head(10.228, 26.0265)),
         layout_(layout) {}
@@ -603,7 +603,7 @@ class Rail54E1 : public AnalyticProfile {
 // tangent to its R20 arc (which fixes the R20 / flange line boundary, -39.76440).
 class En15302Wheel : public AnalyticProfile {
  public:
-  enum class Variant { A, B, H, I };
+  enum class Variant { kA, kB, kH, kI };
 
   explicit En15302Wheel(Variant variant)
       : AnalyticProfile(std::string("EN 15302 reference wheel ") + letter(variant), make(variant)),
@@ -612,13 +612,13 @@ class En15302Wheel : public AnalyticProfile {
   Variant variant() const { return variant_; }
   static char letter(Variant v) {
     switch (v) {
-      case Variant::A:
+      case Variant::kA:
         return 'A';
-      case Variant::B:
+      case Variant::kB:
         return 'B';
-      case Variant::H:
+      case Variant::kH:
         return 'H';
-      case Variant::I:
+      case Variant::kI:
         return 'I';
     }
     return '?';
@@ -641,7 +641,7 @@ class En15302Wheel : public AnalyticProfile {
   static std::vector<Section> make(Variant v) {
     using S = Section;
     switch (v) {
-      case Variant::A:
+      case Variant::kA:
         return join(flange(9.51926, 16.00065, 8.83556, -39.7645, -93.57685, -2.7475, -38.7372),
                     {S::arc(-38.7372, -29.4591, -25.5816, 17.64215, 14.0, -1),
                      S::arc(-29.4591, -10.8749, -2.6594, 97.16493, 96.76055, -1),
@@ -649,21 +649,21 @@ class En15302Wheel : public AnalyticProfile {
                      S::polynomial(18.4173, 30.0, {-0.49194}),
                      S::polynomial(30.0, 60.0, {1.50804, -0.066666}),
                      S::polynomial(60.0, 65.0, {57.50808, -1.0})});
-      case Variant::B:
+      case Variant::kB:
         return join(
             flange(9.5193, 16.0, 8.8349, -39.7640, -93.5767, -2.7475, -38.7879),
             {S::arc(-38.7879, -29.3505, -25.6322, 17.7814, 14.0, -1),
              S::arc(-29.3505, -0.4787, 2.5204, 119.9745, 120.0, -1),
              S::polynomial(-0.4787, 30.0, {0.0, -0.025}), S::polynomial(30.0, 60.0, {0.75, -0.05}),
              S::polynomial(60.0, 65.0, {57.75, -1.0})});
-      case Variant::H:
+      case Variant::kH:
         return join(flange(9.5193, 16.0, 8.8349, -39.7640, -93.5767, -2.7475, -38.7220),
                     {S::arc(-38.7220, -28.3119, -25.5663, 17.6003, 14.0, -1),
                      S::polynomial(-28.3119, -10.2297, {-1.7902, -0.2}),
                      S::polynomial(-10.2297, 30.0, {0.0, -0.025}),
                      S::polynomial(30.0, 60.0, {1.251, -0.0667}),
                      S::polynomial(60.0, 65.0, {57.249, -1.0})});
-      case Variant::I: {
+      case Variant::kI: {
         // flange line of slope -2.7475 tangent to the R20 arc (centre (-58.5583, 8.83545))
         const double m = 2.7475, alpha = std::atan(m);
         const double st = -58.5583 + 20.0 * std::sin(alpha), ft = 8.83545 + 20.0 * std::cos(alpha);

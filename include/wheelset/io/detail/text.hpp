@@ -75,7 +75,7 @@ inline std::vector<std::string> read_lines(const std::filesystem::path& path) {
 inline double parse_value(const std::string& file, int line, std::string_view text,
                           const std::string& what) {
   double v = 0.0;
-  if (parse_number(text, v) != NumberStatus::ok || !std::isfinite(v))
+  if (parse_number(text, v) != NumberStatus::kOk || !std::isfinite(v))
     throw InputError(file, line,
                      what + " '" + std::string(text) +
                          "' is not a number: write a plain decimal number such as 12.5 or 1.2e-3");
@@ -108,7 +108,7 @@ inline std::string upper(std::string_view s) {
 
 inline bool is_number(std::string_view s) {
   double v = 0.0;
-  return parse_number(s, v) == NumberStatus::ok;
+  return parse_number(s, v) == NumberStatus::kOk;
 }
 
 // Kind from the caller, else from the extension (`wheel_ext`, `rail_ext`), else an error.
@@ -122,11 +122,11 @@ inline ProfileKind kind_from(const ProfileFormatOptions& options, const std::fil
   const std::string ext = lower_ext(path);
   if (ext == wheel_ext) {
     notes.push_back("wheel (extension " + ext + ")");
-    return ProfileKind::wheel;
+    return ProfileKind::kWheel;
   }
   if (ext == rail_ext) {
     notes.push_back("rail (extension " + ext + ")");
-    return ProfileKind::rail;
+    return ProfileKind::kRail;
   }
   throw InputError(file, 0,
                    "cannot tell wheel from rail (extension neither " + std::string(wheel_ext) +
