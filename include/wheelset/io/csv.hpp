@@ -49,6 +49,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
@@ -171,156 +172,191 @@ inline std::string unit_name(double unit_to_metre) {
 
 }  // namespace detail
 
-// Reads a profile CSV (format above) from `in`; `source_name` names the input in messages and
-// becomes ProfilePoints::source. Throws InputError on any problem.
-inline ProfilePoints parse_profile_csv(std::istream& in, const std::string& source_name,
-                                       const CsvOptions& options = {}) {
-  using detail::format_exact;
-  if (!(options.unit_to_metre > 0.0) || !std::isfinite(options.unit_to_metre))
-    throw InputError(source_name, 0,
-                     "CsvOptions::unit_to_metre is " + format_exact(options.unit_to_metre) +
-                         ": it must be a positive number of metres per file unit (0.001 for "
-                         "millimetres, 1 for metres)");
-  const std::size_t min_points = std::max<std::size_t>(options.min_points, 2);
-  const std::string unit = detail::unit_name(options.unit_to_metre);
+namespace detail::csv {
 
-  std::vector<double> lateral, vertical;  // in file units, in file order
+// The rows of a profile CSV as read: file units, file order, with their lines and the breaks.
+struct Rows {
+  std::vector<double> lateral, vertical;
   std::vector<int> lines;
   std::vector<double> breaks;  // in file units
   std::vector<int> break_lines;
   int direction = 0;  // +1 increasing, -1 decreasing, 0 not known yet
+  int last_line = 0;
+};
+
+// The line without a UTF-8 byte order mark (line 1) and the CR of a CRLF ending; a CR inside
+// the line (old Mac line endings) is an error.
+inline std::string_view strip_line_ending(std::string_view line, int line_no,
+                                          const std::string& source) {
+  if (line_no == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  if (line.find('\r') != std::string_view::npos)
+    throw InputError(source, line_no,
+                     "carriage return inside the line: the file has old Mac (CR-only) line "
+                     "endings; convert it to LF or CRLF line endings");
+  return line;
+}
+
+// The values of a comment line `# breaks: v1, v2, ...` (commas or blanks between them).
+inline void read_breaks(std::string_view list_text, int line_no, const std::string& source,
+                        Rows& rows) {
+  std::string list(list_text);
+  std::replace(list.begin(), list.end(), ',', ' ');
+  for (const std::string_view field : split_whitespace(list)) {
+    double v = 0.0;
+    if (parse_number(field, v) != NumberStatus::kOk || !std::isfinite(v))
+      throw InputError(source, line_no,
+                       "break value '" + std::string(field) +
+                           "' is not a number: write '# breaks:' followed by lateral "
+                           "values of points, such as '# breaks: -10.5, 10.5'");
+    rows.breaks.push_back(v);
+    rows.break_lines.push_back(line_no);
+  }
+}
+
+// The line without its comment; a `# breaks:` comment on a line of its own adds its values.
+inline std::string_view strip_comment(std::string_view line, int line_no, const std::string& source,
+                                      Rows& rows) {
+  const auto hash = line.find('#');
+  if (hash == std::string_view::npos) return line;
+  const std::string_view comment = trim_blanks(line.substr(hash + 1));
+  constexpr std::string_view kBreaks = "breaks:";
+  if (trim_blanks(line.substr(0, hash)).empty() && comment.substr(0, kBreaks.size()) == kBreaks)
+    read_breaks(comment.substr(kBreaks.size()), line_no, source, rows);
+  return line.substr(0, hash);
+}
+
+// The two values of a data line (trimmed, not empty). False for the header: the first line with
+// content (`first_content`) when none of its fields is a number, not even with a decimal comma.
+inline bool parse_values(std::string_view line, int line_no, const std::string& source,
+                         bool first_content, std::array<double, 2>& out) {
+  char separator = ' ';
+  const std::vector<std::string_view> fields = split_fields(line, separator);
+  std::vector<double> values(fields.size(), 0.0);
+  std::vector<NumberStatus> status(fields.size());
+  bool any_number = false;
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    status[k] = parse_number(fields[k], values[k]);
+    if (status[k] != NumberStatus::kNotANumber || is_decimal_comma_number(fields[k]))
+      any_number = true;
+  }
+  if (first_content && !any_number) return false;  // the header line
+
+  for (std::size_t k = 0; k < fields.size(); ++k)
+    if (fields[k].empty())
+      throw InputError(source, line_no,
+                       "column " + std::to_string(k + 1) +
+                           " is empty (two separators in a row, or one at the start or end of "
+                           "the line); write exactly two values per line, lateral and vertical");
+  if (fields.size() == 1)
+    throw InputError(source, line_no,
+                     "only 1 column found ('" + std::string(fields[0]) +
+                         "'); two are expected, lateral and vertical, separated by a comma, "
+                         "semicolon, tab or spaces");
+  if (fields.size() > 2)
+    throw InputError(source, line_no,
+                     std::to_string(fields.size()) + " columns found (separated by " +
+                         separator_name(separator) +
+                         "); two are expected, lateral and vertical: remove the extra columns");
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::string field(fields[k]);
+    const std::string column = "column " + std::to_string(k + 1);
+    if (status[k] == NumberStatus::kNotANumber) {
+      std::string hint;
+      if (is_decimal_comma_number(field))
+        hint = " (a decimal comma is not accepted)";
+      else if (!any_number)
+        hint = " (only the first non-comment line may be a header)";
+      throw InputError(source, line_no,
+                       column + " value '" + field + "' is not a number" + hint +
+                           ": write plain decimal numbers with a '.', such as 12.5, -0.75 or "
+                           "1.2e-3");
+    }
+    if (status[k] == NumberStatus::kOutOfRange)
+      throw InputError(
+          source, line_no,
+          column + " value '" + field + "' is out of the range of a double: check the number");
+    if (!std::isfinite(values[k]))
+      throw InputError(source, line_no,
+                       column + " value '" + field +
+                           "' is not a finite number (NaN or infinity): replace it with the "
+                           "measured value or delete the line");
+  }
+  out = {values[0], values[1]};
+  return true;
+}
+
+// Appends a point; the lateral coordinate must stay strictly monotone (no duplicate point, no
+// change of direction).
+inline void append_point(Rows& rows, const std::array<double, 2>& values, int line_no,
+                         const std::string& source) {
+  if (!rows.lateral.empty()) {
+    const double previous = rows.lateral.back();
+    const double current = values[0];
+    if (current == previous)
+      throw InputError(source, line_no,
+                       "duplicate point: lateral coordinate " + format_exact(current) +
+                           " on line " + std::to_string(line_no) + " repeats line " +
+                           std::to_string(rows.lines.back()) +
+                           "; delete one of the two lines (the lateral coordinate must be "
+                           "strictly monotone)");
+    const int step = current > previous ? 1 : -1;
+    if (rows.direction == 0) {
+      rows.direction = step;
+    } else if (step != rows.direction) {
+      throw InputError(source, line_no,
+                       "profile loops back at line " + std::to_string(line_no) +
+                           " (lateral coordinate goes back from " + format_exact(previous) +
+                           " to " + format_exact(current) +
+                           "): a profile must be a graph over the lateral coordinate; it " +
+                           (rows.direction > 0 ? "increases" : "decreases") + " from line " +
+                           std::to_string(rows.lines.front()) + " to line " +
+                           std::to_string(rows.lines.back()) +
+                           ", so check the order of the points or delete the part that folds back");
+    }
+  }
+  rows.lateral.push_back(values[0]);
+  rows.vertical.push_back(values[1]);
+  rows.lines.push_back(line_no);
+}
+
+// The reading phase: every line of `in`, checked line by line.
+inline Rows read_rows(std::istream& in, const std::string& source) {
+  Rows rows;
   bool seen_content = false;
   std::string raw;
   int line_no = 0;
-
   while (std::getline(in, raw)) {
     ++line_no;
-    std::string_view line(raw);
-    if (line_no == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.find('\r') != std::string_view::npos)
-      throw InputError(source_name, line_no,
-                       "carriage return inside the line: the file has old Mac (CR-only) line "
-                       "endings; convert it to LF or CRLF line endings");
-    if (const auto hash = line.find('#'); hash != std::string_view::npos) {
-      const std::string_view comment = detail::trim_blanks(line.substr(hash + 1));
-      constexpr std::string_view kBreaks = "breaks:";
-      if (detail::trim_blanks(line.substr(0, hash)).empty() &&
-          comment.substr(0, kBreaks.size()) == kBreaks) {
-        std::string list(comment.substr(kBreaks.size()));
-        std::replace(list.begin(), list.end(), ',', ' ');
-        for (const std::string_view field : detail::split_whitespace(list)) {
-          double v = 0.0;
-          if (detail::parse_number(field, v) != detail::NumberStatus::kOk || !std::isfinite(v))
-            throw InputError(source_name, line_no,
-                             "break value '" + std::string(field) +
-                                 "' is not a number: write '# breaks:' followed by lateral "
-                                 "values of points, such as '# breaks: -10.5, 10.5'");
-          breaks.push_back(v);
-          break_lines.push_back(line_no);
-        }
-      }
-      line = line.substr(0, hash);
-    }
-    line = detail::trim_blanks(line);
+    std::string_view line = strip_line_ending(raw, line_no, source);
+    line = trim_blanks(strip_comment(line, line_no, source, rows));
     if (line.empty()) continue;
-
-    char separator = ' ';
-    const std::vector<std::string_view> fields = detail::split_fields(line, separator);
-    std::vector<double> values(fields.size(), 0.0);
-    std::vector<detail::NumberStatus> status(fields.size());
-    bool any_number = false;
-    for (std::size_t k = 0; k < fields.size(); ++k) {
-      status[k] = detail::parse_number(fields[k], values[k]);
-      if (status[k] != detail::NumberStatus::kNotANumber ||
-          detail::is_decimal_comma_number(fields[k]))
-        any_number = true;
-    }
     const bool first_content = !seen_content;
     seen_content = true;
-    if (first_content && !any_number) continue;  // the header line
-
-    for (std::size_t k = 0; k < fields.size(); ++k)
-      if (fields[k].empty())
-        throw InputError(source_name, line_no,
-                         "column " + std::to_string(k + 1) +
-                             " is empty (two separators in a row, or one at the start or end of "
-                             "the line); write exactly two values per line, lateral and vertical");
-    if (fields.size() == 1)
-      throw InputError(source_name, line_no,
-                       "only 1 column found ('" + std::string(fields[0]) +
-                           "'); two are expected, lateral and vertical, separated by a comma, "
-                           "semicolon, tab or spaces");
-    if (fields.size() > 2)
-      throw InputError(source_name, line_no,
-                       std::to_string(fields.size()) + " columns found (separated by " +
-                           detail::separator_name(separator) +
-                           "); two are expected, lateral and vertical: remove the extra columns");
-    for (std::size_t k = 0; k < 2; ++k) {
-      const std::string field(fields[k]);
-      const std::string column = "column " + std::to_string(k + 1);
-      if (status[k] == detail::NumberStatus::kNotANumber) {
-        std::string hint;
-        if (detail::is_decimal_comma_number(field))
-          hint = " (a decimal comma is not accepted)";
-        else if (!any_number)
-          hint = " (only the first non-comment line may be a header)";
-        throw InputError(source_name, line_no,
-                         column + " value '" + field + "' is not a number" + hint +
-                             ": write plain decimal numbers with a '.', such as 12.5, -0.75 or "
-                             "1.2e-3");
-      }
-      if (status[k] == detail::NumberStatus::kOutOfRange)
-        throw InputError(
-            source_name, line_no,
-            column + " value '" + field + "' is out of the range of a double: check the number");
-      if (!std::isfinite(values[k]))
-        throw InputError(source_name, line_no,
-                         column + " value '" + field +
-                             "' is not a finite number (NaN or infinity): replace it with the "
-                             "measured value or delete the line");
-    }
-
-    if (!lateral.empty()) {
-      const double previous = lateral.back();
-      const double current = values[0];
-      if (current == previous)
-        throw InputError(source_name, line_no,
-                         "duplicate point: lateral coordinate " + format_exact(current) +
-                             " on line " + std::to_string(line_no) + " repeats line " +
-                             std::to_string(lines.back()) +
-                             "; delete one of the two lines (the lateral coordinate must be "
-                             "strictly monotone)");
-      const int step = current > previous ? 1 : -1;
-      if (direction == 0) {
-        direction = step;
-      } else if (step != direction) {
-        throw InputError(
-            source_name, line_no,
-            "profile loops back at line " + std::to_string(line_no) +
-                " (lateral coordinate goes back from " + format_exact(previous) + " to " +
-                format_exact(current) +
-                "): a profile must be a graph over the lateral coordinate; it " +
-                (direction > 0 ? "increases" : "decreases") + " from line " +
-                std::to_string(lines.front()) + " to line " + std::to_string(lines.back()) +
-                ", so check the order of the points or delete the part that folds back");
-      }
-    }
-    lateral.push_back(values[0]);
-    vertical.push_back(values[1]);
-    lines.push_back(line_no);
+    std::array<double, 2> values{};
+    if (!parse_values(line, line_no, source, first_content, values)) continue;  // the header
+    append_point(rows, values, line_no, source);
   }
   if (in.bad())
-    throw InputError(source_name, line_no,
+    throw InputError(source, line_no,
                      "read error after this line: check that the file is complete and readable");
+  rows.last_line = line_no;
+  return rows;
+}
 
-  const std::size_t n = lateral.size();
+// The whole-file checks: enough points, a plausible lateral and vertical extent.
+inline void check_rows(const Rows& rows, const CsvOptions& options, std::size_t min_points,
+                       const std::string& unit, const std::string& source) {
+  const std::size_t n = rows.lateral.size();
   if (n < min_points)
-    throw InputError(source_name, line_no,
+    throw InputError(source, rows.last_line,
                      "only " + std::to_string(n) + (n == 1 ? " point" : " points") +
                          " found; a profile needs at least " + std::to_string(min_points) +
                          ": check that this is the complete profile file");
 
+  const std::vector<double>& lateral = rows.lateral;
+  const std::vector<double>& vertical = rows.vertical;
+  const std::vector<int>& lines = rows.lines;
   const bool in_mm = options.unit_to_metre == 1e-3;
   const bool in_m = options.unit_to_metre == 1.0;
   const double lateral_extent = std::abs(lateral.back() - lateral.front());
@@ -337,11 +373,10 @@ inline ProfilePoints parse_profile_csv(std::istream& in, const std::string& sour
     else
       advice = "check the units (read as " + unit + ") and that the file holds one whole profile";
     throw InputError(
-        source_name, lines.front(),
-        "implausible lateral extent " + detail::format_approx(lateral_extent) + " " + unit +
-            " (from " + format_exact(lateral.front()) + " on line " +
-            std::to_string(lines.front()) + " to " + format_exact(lateral.back()) + " on line " +
-            std::to_string(lines.back()) +
+        source, lines.front(),
+        "implausible lateral extent " + format_approx(lateral_extent) + " " + unit + " (from " +
+            format_exact(lateral.front()) + " on line " + std::to_string(lines.front()) + " to " +
+            format_exact(lateral.back()) + " on line " + std::to_string(lines.back()) +
             "); a profile spans 5 to 500 mm, so the units are probably wrong: " + advice);
   }
   const auto [min_it, max_it] = std::minmax_element(vertical.begin(), vertical.end());
@@ -350,43 +385,67 @@ inline ProfilePoints parse_profile_csv(std::istream& in, const std::string& sour
     const auto i_min = static_cast<std::size_t>(min_it - vertical.begin());
     const auto i_max = static_cast<std::size_t>(max_it - vertical.begin());
     throw InputError(
-        source_name, lines.front(),
-        "implausible vertical extent " + detail::format_approx(vertical_extent) + " " + unit +
-            " (from " + format_exact(*min_it) + " on line " + std::to_string(lines[i_min]) +
-            " to " + format_exact(*max_it) + " on line " + std::to_string(lines[i_max]) +
+        source, lines.front(),
+        "implausible vertical extent " + format_approx(vertical_extent) + " " + unit + " (from " +
+            format_exact(*min_it) + " on line " + std::to_string(lines[i_min]) + " to " +
+            format_exact(*max_it) + " on line " + std::to_string(lines[i_max]) +
             "); a profile is at most 500 mm high, so the units are probably wrong or a "
             "value is mistyped: check the units (read as " +
             unit + ") and these two lines");
   }
+}
 
-  if (direction < 0) {
-    std::reverse(lateral.begin(), lateral.end());
-    std::reverse(vertical.begin(), vertical.end());
-    std::reverse(lines.begin(), lines.end());
+// The rows as ProfilePoints: increasing, in metres, each break on one of the points.
+inline ProfilePoints to_points(Rows rows, const CsvOptions& options, const std::string& unit,
+                               const std::string& source) {
+  if (rows.direction < 0) {
+    std::reverse(rows.lateral.begin(), rows.lateral.end());
+    std::reverse(rows.vertical.begin(), rows.vertical.end());
+    std::reverse(rows.lines.begin(), rows.lines.end());
   }
+  const std::size_t n = rows.lateral.size();
   ProfilePoints points;
-  points.source = source_name;
+  points.source = source;
   points.lateral.reserve(n);
   points.vertical.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    points.lateral.push_back(lateral[i] * options.unit_to_metre);
-    points.vertical.push_back(vertical[i] * options.unit_to_metre);
+    points.lateral.push_back(rows.lateral[i] * options.unit_to_metre);
+    points.vertical.push_back(rows.vertical[i] * options.unit_to_metre);
   }
-  for (std::size_t k = 0; k < breaks.size(); ++k) {
-    const double b = breaks[k];
-    const auto at = std::find_if(lateral.begin(), lateral.end(), [&](double x) {
+  for (std::size_t k = 0; k < rows.breaks.size(); ++k) {
+    const double b = rows.breaks[k];
+    const auto at = std::find_if(rows.lateral.begin(), rows.lateral.end(), [&](double x) {
       return std::abs(x - b) <= 1e-9 * std::max(1.0, std::abs(b));
     });
-    if (at == lateral.end())
-      throw InputError(source_name, break_lines[k],
+    if (at == rows.lateral.end())
+      throw InputError(source, rows.break_lines[k],
                        "break at " + format_exact(b) + " " + unit +
                            " is not one of the profile's points: a break must repeat the "
                            "lateral value of a point; correct it or delete it");
     points.breaks.push_back(*at * options.unit_to_metre);
   }
   std::sort(points.breaks.begin(), points.breaks.end());
-  points.lines = std::move(lines);
+  points.lines = std::move(rows.lines);
   return points;
+}
+
+}  // namespace detail::csv
+
+// Reads a profile CSV (format above) from `in`; `source_name` names the input in messages and
+// becomes ProfilePoints::source. Throws InputError on any problem. In phases: the options, the
+// lines one by one (detail::csv::read_rows), the whole-file checks, the points in metres.
+inline ProfilePoints parse_profile_csv(std::istream& in, const std::string& source_name,
+                                       const CsvOptions& options = {}) {
+  if (!(options.unit_to_metre > 0.0) || !std::isfinite(options.unit_to_metre))
+    throw InputError(source_name, 0,
+                     "CsvOptions::unit_to_metre is " + detail::format_exact(options.unit_to_metre) +
+                         ": it must be a positive number of metres per file unit (0.001 for "
+                         "millimetres, 1 for metres)");
+  const std::size_t min_points = std::max<std::size_t>(options.min_points, 2);
+  const std::string unit = detail::unit_name(options.unit_to_metre);
+  detail::csv::Rows rows = detail::csv::read_rows(in, source_name);
+  detail::csv::check_rows(rows, options, min_points, unit, source_name);
+  return detail::csv::to_points(std::move(rows), options, unit, source_name);
 }
 
 // Reads the profile CSV file at `path` (format above); ProfilePoints::source is the path.

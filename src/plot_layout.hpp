@@ -1,0 +1,134 @@
+// The geometry of the figures of plots.hpp, without PLplot: text widths, axis ranges and ticks,
+// the data mapped, clipped and simplified into a panel's viewport, the panel's margins and
+// viewport, the legend's place and the grid of panels on the page. Everything in millimetres on
+// the page (viewport millimetres for the data); plots.cpp draws it with PLplot.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "plots.hpp"
+
+namespace wheelset::cli::plots::layout {
+
+struct Point {
+  double x, y;
+};
+
+// --- text ------------------------------------------------------------------------------------
+
+// The width of `s` (UTF-8) at character height `height_mm`, estimated from DejaVu Sans advance
+// widths (PLplot's cairo "sans" font on Debian) because PLplot does not export plstrl().
+double text_width_mm(const std::string& s, double height_mm);
+
+// --- axes ------------------------------------------------------------------------------------
+
+struct Range {
+  double lo = 0.0, hi = 1.0;
+  double span() const { return hi - lo; }
+};
+
+// A degenerate range (constant data, or a span lost in rounding) becomes a padded one.
+Range padded(double lo, double hi);
+
+// The range of the finite data of the panel on one axis, with a margin.
+Range data_range(const Panel& panel, bool x_axis);
+
+struct Ticks {
+  double step = 1.0;
+  int minor = 5;
+  int decimals = 0;  // of the label (of the mantissa when exponent != 0)
+  int exponent = 0;  // nonzero: labels as mantissa×10^exponent
+  std::vector<double> values;
+};
+
+// The label of tick value v (typographic minus, ×10ⁿ when the ticks have an exponent).
+std::string tick_label(double v, const Ticks& t);
+
+// The widest label of the ticks at character height `height_mm`.
+double max_label_width(const Ticks& t, double height_mm);
+
+// Ticks about every `spacing_mm` along an axis of `length_mm`; on the x axis (`horizontal`)
+// widened until the labels do not touch.
+Ticks choose_ticks(const Range& r, double length_mm, double spacing_mm, bool horizontal,
+                   double height_mm);
+
+// --- the data in the viewport ----------------------------------------------------------------
+
+// Maps data to millimetres inside the viewport (origin at its lower left corner).
+struct Frame {
+  Range x, y;
+  double width_mm = 1.0, height_mm = 1.0;
+  Point to_mm(Point p) const {
+    return {(p.x - x.lo) / x.span() * width_mm, (p.y - y.lo) / y.span() * height_mm};
+  }
+  Point to_data(Point p) const {
+    return {x.lo + p.x / width_mm * x.span(), y.lo + p.y / height_mm * y.span()};
+  }
+};
+
+// The visible pieces of a series as polylines in millimetres: broken at non-finite values,
+// clipped to the viewport, simplified below `tol_mm`.
+std::vector<std::vector<Point>> polylines(const Series& s, const Frame& f, double tol_mm);
+
+// The visible markers in millimetres; a marker closer than `min_gap_mm` to the last one kept is
+// left out (it would hide under it).
+std::vector<Point> markers(const Series& s, const Frame& f, double min_gap_mm);
+
+// A series placed in its panel's viewport: what is drawn of it, in viewport millimetres.
+struct PlacedSeries {
+  int colour = 0;  // the drawing's colour index
+  Series::Style style = Series::Style::kLine;
+  std::string label;
+  std::vector<std::vector<Point>> lines;
+  std::vector<Point> points;
+};
+
+// --- panels, legend, page --------------------------------------------------------------------
+
+// Text sizes and line widths of a figure.
+struct Metrics {
+  double text_mm;     // character height of labels, ticks, legend
+  double title_mm;    // character height of titles
+  double px_mm;       // one pixel
+  double line_width;  // data lines, in PLplot width units (pixels with cairo)
+  double marker_mm;   // marker radius
+};
+
+struct Box {
+  double x0, x1, y0, y1;  // millimetres on the page
+};
+
+// A panel in its cell: the data ranges, the viewport (tick labels and axis labels outside,
+// titles above; shrunk or with a range widened for an equal aspect), the ticks and the width of
+// the y tick labels. Throws std::runtime_error for limits that are not finite.
+struct PanelLayout {
+  Range x, y;
+  Box viewport;
+  Ticks x_ticks, y_ticks;
+  double y_label_width = 0.0;
+};
+PanelLayout layout_panel(const Panel& panel, const Box& cell, const Metrics& st);
+
+// The legend box of the labelled series: as many columns as needed to fit the panel's height,
+// at the candidate position that covers the fewest drawn data samples. `fits` is false when
+// there is nothing to list or the panel is too small.
+struct LegendLayout {
+  bool fits = false;
+  std::vector<const PlacedSeries*> items;  // the labelled series, in order
+  double text_mm = 0.0;                    // character height of the entries
+  double pad = 0.0, row = 0.0, sample = 0.0, gap = 0.0, column_width = 0.0;
+  std::size_t rows = 0;    // entries per column
+  Point corner{0.0, 0.0};  // lower left corner, viewport millimetres
+  double width = 0.0, height = 0.0;
+};
+LegendLayout layout_legend(const std::vector<PlacedSeries>& series, const Frame& f,
+                           const Metrics& st);
+
+// The height of the figure title's band, and the cell of each panel (row by row in
+// `fig.columns` columns below the band) on a page of page_w × page_h millimetres.
+double title_band(const Figure& fig, const Metrics& st);
+std::vector<Box> panel_cells(const Figure& fig, double band, double page_w, double page_h);
+
+}  // namespace wheelset::cli::plots::layout
