@@ -14,37 +14,14 @@
 
 #include <unistd.h>
 
+#include "../support/cli_runner.hpp"
 #include "wheelset/io/csv.hpp"
 #include "wheelset/track/centred_contact.hpp"
 
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CliRun run_cli(const std::string& args) {
-  // Unique per process and call: ctest runs the test cases in parallel processes.
-  static int calls = 0;
-  const auto err_file =
-      std::filesystem::temp_directory_path() /
-      ("wheelset_cli_stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls) + ".txt");
-  const std::string command = std::string(WHEELSET_CLI) + " " + args + " 2>" + err_file.string();
-  CliRun r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) r.out += buffer.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  {
-    std::ifstream err(err_file);
-    r.err.assign(std::istreambuf_iterator<char>(err), {});
-  }
-  std::filesystem::remove(err_file);
-  return r;
-}
+using wheelset::test_support::CliRun;
+using wheelset::test_support::run_cli;
 
 const std::string kProfiles = std::string(WHEELSET_PROFILE_DIR);
 const std::string kBundled =

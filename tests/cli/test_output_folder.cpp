@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/cli_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -527,29 +529,8 @@ TEST_F(OutputFolder, CrashWithForceReplaceKeepsTheUsersFiles) {
 // ---------------------------------------------------------------------------------------------
 // End to end: the CLI refuses before the computation, with exit 1 and a message naming the file.
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CliRun run_cli(const std::string& args, const std::string& prefix = "") {
-  static int calls = 0;
-  const auto err_file =
-      fs::temp_directory_path() / ("wheelset_outfolder_stderr_" + std::to_string(getpid()) + "_" +
-                                   std::to_string(++calls) + ".txt");
-  const std::string command =
-      prefix + " " + std::string(WHEELSET_CLI) + " " + args + " 2>" + err_file.string();
-  CliRun r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) r.out += buffer.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = slurp(err_file);
-  fs::remove(err_file);
-  return r;
-}
+using wheelset::test_support::CliRun;
+using wheelset::test_support::run_cli;
 
 const std::string kRun = "--profile " + std::string(WHEELSET_PROFILE_DIR) + "/S1002.csv --rail " +
                          std::string(WHEELSET_PROFILE_DIR) + "/UIC60.csv --no-plots -q";

@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "../support/geometries.hpp"
 #include "wheelset/io/csv.hpp"
 #include "wheelset/track/centred_contact.hpp"
 
@@ -20,23 +21,9 @@ namespace {
 
 using namespace wheelset;
 
-// Local pairs of the paper's form (SI): c_w(χ), c_r(γ) with c(0) = 0, c'(0) = h.
-ContactGeometry cone_on_crown(double h = 0.05, double crown = 0.3) {
-  return ContactGeometry::local(
-      0.46, 0.75, ProfileCurve(Line{0.0, h}, -0.05, 0.05, "cone"),
-      ProfileCurve(CircularArc::through_origin(h, -crown), -0.03, 0.03, "crown"));
-}
-ContactGeometry paper_polynomials() {  // the issue's --local example
-  return ContactGeometry::local(
-      0.46, 0.75, ProfileCurve(TaylorPolynomial{{0, 0.05, -1.5, 4, 30}}, -0.05, 0.05, "wheel"),
-      ProfileCurve(TaylorPolynomial{{0, 0.05, -3.5, -20, 400}}, -0.03, 0.03, "rail"));
-}
-ContactGeometry s1002_uic60() {
-  const std::string dir = WHEELSET_PROFILE_DIR;
-  const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
-                    ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), TrackSetup{});
-  return symmetric_geometry(find_centred_contact(track));
-}
+using test_support::cone_on_crown;
+using test_support::paper_polynomials;
+using test_support::s1002_uic60;
 
 TEST(Contact, OriginIsTheTrivialSolution) {
   for (const auto& g : {cone_on_crown(), paper_polynomials(), s1002_uic60()}) {

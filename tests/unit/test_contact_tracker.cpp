@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/geometries.hpp"
 #include "wheelset/contact/global_check.hpp"
 #include "wheelset/contact/tracker.hpp"
 #include "wheelset/io/csv.hpp"
@@ -24,12 +25,7 @@ namespace test_contact_tracker {
 
 using namespace wheelset;
 
-ContactGeometry s1002_uic60() {
-  const std::string dir = WHEELSET_PROFILE_DIR;
-  const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
-                    ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), TrackSetup{});
-  return symmetric_geometry(find_centred_contact(track));
-}
+using test_support::s1002_uic60;
 
 // Poses along y (paper's frame, toward +e2) with a yaw that follows it, solved from the previous
 // one: small pose changes, as between integrator steps, on one branch of the contact, from the

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/geometries.hpp"
 #include "../support/least_squares_rates.hpp"
 #include "wheelset/contact/tracker.hpp"
 #include "wheelset/motion/linear.hpp"
@@ -31,15 +32,12 @@ using namespace wheelset;
 
 constexpr double kR = 0.46, kD = 0.75, kH = 0.05;
 
-ContactGeometry cone_on_knife_edge() {  // crown radius 1 µm stands in for a knife edge
-  return ContactGeometry::local(
-      kR, kD, ProfileCurve(Line{0.0, kH}, -0.05, 0.05, "cone"),
-      ProfileCurve(CircularArc::through_origin(kH, -1e-6), -4e-7, 4e-7, "knife"));
+// The shared local pairs have r = kR, d = kD (tests/support/geometries.hpp).
+ContactGeometry cone_on_knife_edge() {
+  return test_support::knife_edge(kH);
 }
 ContactGeometry cone_on_crown() {
-  return ContactGeometry::local(
-      kR, kD, ProfileCurve(Line{0.0, kH}, -0.05, 0.05, "cone"),
-      ProfileCurve(CircularArc::through_origin(kH, -0.3), -0.03, 0.03, "crown"));
+  return test_support::cone_on_crown(kH, 0.3);
 }
 ContactGeometry arc_on_arc() {
   return ContactGeometry::local(

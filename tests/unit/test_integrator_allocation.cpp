@@ -12,23 +12,16 @@
 #include "wheelset/track/centred_contact.hpp"
 
 #include "../support/allocation_counter.hpp"
+#include "../support/geometries.hpp"
 
 namespace {
 
 using namespace wheelset;
 using Access = wheelset::detail::KinematicIntegratorAccess;
 
-ContactGeometry s1002_uic60() {
-  const std::string dir = WHEELSET_PROFILE_DIR;
-  const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
-                    ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), TrackSetup{});
-  return symmetric_geometry(find_centred_contact(track));
-}
-
+using test_support::s1002_uic60;
 ContactGeometry analytic() {
-  return ContactGeometry::local(
-      0.46, 0.75, ProfileCurve(TaylorPolynomial{{0, 0.05, -1.5, 4, 30}}, -0.05, 0.05, "wheel"),
-      ProfileCurve(TaylorPolynomial{{0, 0.05, -3.5, -20, 400}}, -0.03, 0.03, "rail"));
+  return test_support::paper_polynomials();
 }
 
 // Calls the right-hand side and the root function along a short line of states from the start of

@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "../support/geometries.hpp"
 #include "wheelset/contact/refine.hpp"
 #include "wheelset/io/csv.hpp"
 
@@ -18,16 +19,8 @@ namespace {
 
 using namespace wheelset;
 
-ContactGeometry paper_polynomials() {
-  return ContactGeometry::local(
-      0.46, 0.75, ProfileCurve(TaylorPolynomial{{0, 0.05, -1.5, 4, 30}}, -0.05, 0.05, "wheel"),
-      ProfileCurve(TaylorPolynomial{{0, 0.05, -3.5, -20, 400}}, -0.03, 0.03, "rail"));
-}
-ContactGeometry knife_edge(double h = 0.05) {  // crown radius 1 µm stands in for a knife edge
-  return ContactGeometry::local(
-      0.46, 0.75, ProfileCurve(Line{0.0, h}, -0.05, 0.05, "cone"),
-      ProfileCurve(CircularArc::through_origin(h, -1e-6), -4e-7, 4e-7, "knife"));
-}
+using test_support::knife_edge;
+using test_support::paper_polynomials;
 
 TEST(Kinematics, SteadyRollingAtTheOrigin) {
   const auto g = paper_polynomials();

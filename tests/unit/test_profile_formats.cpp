@@ -539,6 +539,26 @@ TEST(ProfileWriters, RoundTripEveryFormat) {
   }
 }
 
+// A rail whose shape does not tell up from down (a straight line: the point at the middle lies
+// exactly halfway between the lowest and the highest) is read in the format's own vertical
+// sense, the one its writer uses: MiniProf's Y up, Vampire's z down. So it reads back unchanged.
+TEST(ProfileWriters, StraightRailKeepsEachFormatsVerticalSense) {
+  ProfilePoints line;
+  line.source = "straight";
+  for (int i = -30; i <= 30; ++i) {
+    line.lateral.push_back(i * 1e-3);
+    line.vertical.push_back(i * 0.25e-3);
+  }
+  for (const auto& [format, file] : {std::pair{ProfileFormat::kMiniprof, "straight.ban"},
+                                     std::pair{ProfileFormat::kVampire, "straight.rai"}}) {
+    ProfileFormatOptions options;
+    options.kind = ProfileKind::kRail;
+    const ProfileReadReport back =
+        parse_profile_any(format_profile(line, ProfileKind::kRail, format), file, options);
+    expect_same(back.points, line, std::string(profile_format_name(format)) + ": ");
+  }
+}
+
 TEST(ProfileWriters, RejectsNonFinite) {
   ProfilePoints p;
   p.lateral = {0.0, 1.0};

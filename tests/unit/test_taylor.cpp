@@ -19,6 +19,7 @@
 #include <functional>
 #include <string>
 
+#include "../support/geometries.hpp"
 #include "../support/least_squares_rates.hpp"
 #include "wheelset/io/csv.hpp"
 #include "wheelset/track/centred_contact.hpp"
@@ -30,27 +31,10 @@ namespace {
 
 using namespace wheelset;
 
-ContactGeometry cone_on_crown(double h = 0.05, double crown = 0.3) {
-  return ContactGeometry::local(
-      0.46, 0.75, ProfileCurve(Line{0.0, h}, -0.05, 0.05, "cone"),
-      ProfileCurve(CircularArc::through_origin(h, -crown), -0.03, 0.03, "crown"));
-}
-ContactGeometry paper_polynomials() {
-  return ContactGeometry::local(
-      0.46, 0.75, ProfileCurve(TaylorPolynomial{{0, 0.05, -1.5, 4, 30}}, -0.05, 0.05, "wheel"),
-      ProfileCurve(TaylorPolynomial{{0, 0.05, -3.5, -20, 400}}, -0.03, 0.03, "rail"));
-}
-ContactGeometry knife_edge(double h = 0.05) {  // crown radius 1 µm stands in for a knife edge
-  return ContactGeometry::local(
-      0.46, 0.75, ProfileCurve(Line{0.0, h}, -0.05, 0.05, "cone"),
-      ProfileCurve(CircularArc::through_origin(h, -1e-6), -4e-7, 4e-7, "knife"));
-}
-ContactGeometry s1002_uic60() {
-  const std::string dir = WHEELSET_PROFILE_DIR;
-  const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
-                    ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), TrackSetup{});
-  return symmetric_geometry(find_centred_contact(track));
-}
+using test_support::cone_on_crown;
+using test_support::knife_edge;
+using test_support::paper_polynomials;
+using test_support::s1002_uic60;
 
 // A spline through samples of `curve` every `step` on [lo, hi] (0 is a sample).
 ProfileCurve sampled(const ProfileCurve& curve, double lo, double hi, double step) {

@@ -36,7 +36,6 @@ namespace wheelset {
 // Kind: ProfileFormatOptions::kind, else the extension (.wheel, .rail).
 inline ProfileReadReport parse_gensys_profile(std::string_view text, const std::string& source,
                                               const ProfileFormatOptions& options = {}) {
-  using detail::formats::parse_value;
   const std::vector<std::string> lines = detail::formats::split_lines(text);
   std::vector<std::string> notes;
   const ProfileKind kind = detail::formats::kind_from(options, std::filesystem::path(source),
@@ -46,14 +45,11 @@ inline ProfileReadReport parse_gensys_profile(std::string_view text, const std::
     const int line_no = static_cast<int>(i) + 1;
     const std::string_view line = detail::formats::strip_comment(lines[i], '#');
     if (line.empty()) continue;
-    const auto f = detail::formats::split_free(line);
-    if (f.size() != 2)
-      throw InputError(source, line_no,
-                       std::to_string(f.size()) +
-                           " values in a row; GENSYS profile rows are 'Y Z' in mm (comments "
-                           "start with '#'): check the row");
-    const double y = parse_value(source, line_no, f[0], "Y value");
-    const double z = parse_value(source, line_no, f[1], "Z value");
+    const auto [y, z] = detail::formats::parse_pair_row(
+        detail::formats::split_free(line), 2, 2, source, line_no,
+        " values in a row; GENSYS profile rows are 'Y Z' in mm (comments start with '#'): check "
+        "the row",
+        {"Y value", "Z value"});
     p.push_back({-y * 1e-3, (kind == ProfileKind::kWheel ? z : -z) * 1e-3, line_no});
   }
   notes.push_back("units: mm");

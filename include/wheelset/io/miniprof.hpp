@@ -31,6 +31,7 @@
 
 #include "wheelset/detail/format.hpp"
 #include "wheelset/error.hpp"
+#include "wheelset/io/detail/orientation.hpp"
 #include "wheelset/io/detail/text.hpp"
 #include "wheelset/io/format.hpp"
 #include "wheelset/io/normalise.hpp"
@@ -63,14 +64,13 @@ inline ProfileReadReport parse_miniprof_profile(std::string_view text, const std
       continue;
     }
     if (line.front() == '"') continue;  // commented-out header line
-    const auto eq = line.find('=');
-    if (eq == std::string_view::npos)
+    const auto key_value = detail::formats::split_key_value(line);
+    if (!key_value)
       throw InputError(file, line_no,
                        "header line '" + std::string(line) +
                            "' is not key=value: the MiniProf header ends at the first blank "
                            "line");
-    const std::string_view key = detail::trim_blanks(line.substr(0, eq));
-    const std::string_view value = detail::trim_blanks(line.substr(eq + 1));
+    const auto [key, value] = *key_value;
     if (key == "ColumnDef") {
       std::vector<std::string> cols;
       std::string cur;
@@ -163,16 +163,8 @@ inline ProfileReadReport parse_miniprof_profile(std::string_view text, const std
   if (p.size() >= 2 && kind == ProfileKind::kRail) {
     for (auto& q : p) q.x = -q.x;
     notes.push_back("rail: MiniProf X points toward the gauge side, y = -X");
-    // Up or down: the top of the head is the vertical extreme next to the middle of the range.
-    const auto [lo_it, hi_it] = std::minmax_element(
-        p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
-    const double mid = 0.5 * (lo_it->x + hi_it->x);
-    const auto near_mid = std::min_element(p.begin(), p.end(), [&](const auto& a, const auto& b) {
-      return std::abs(a.x - mid) < std::abs(b.x - mid);
-    });
-    const auto [zlo, zhi] = std::minmax_element(
-        p.begin(), p.end(), [](const auto& a, const auto& b) { return a.z < b.z; });
-    if (near_mid->z - zlo->z < zhi->z - near_mid->z) {
+    // Up or down from the shape; MiniProf's own sense (its writer's) is up.
+    if (detail::formats::rail_axis_points_down(p, /*if_even=*/false)) {
       for (auto& q : p) q.z = -q.z;
       notes.push_back("rail: Y points down (the head's top is the lowest value), z = -Y");
     } else {

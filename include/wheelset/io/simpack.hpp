@@ -73,14 +73,10 @@ struct Contents {
 // A point row `y z [weight]`.
 inline formats::RawPoint parse_point_row(std::string_view line, const std::string& file,
                                          int line_no) {
-  const auto f = formats::split_whitespace(line);
-  if (f.size() < 2 || f.size() > 3)
-    throw InputError(file, line_no,
-                     std::to_string(f.size()) +
-                         " columns in a point row; SIMPACK point rows are 'y z' or "
-                         "'y z weight'");
-  const double y = formats::parse_value(file, line_no, f[0], "y value");
-  const double z = formats::parse_value(file, line_no, f[1], "z value");
+  const auto [y, z] = formats::parse_pair_row(
+      formats::split_whitespace(line), 2, 3, file, line_no,
+      " columns in a point row; SIMPACK point rows are 'y z' or 'y z weight'",
+      {"y value", "z value"});
   return {y, z, line_no};
 }
 
@@ -113,29 +109,33 @@ inline void read_header_keyword(const std::string& key, std::string_view value,
 // data): not used.
 inline void read_spline_keyword(const std::string& key, std::string_view value,
                                 const std::string& file, int line_no, Keywords& k) {
-  if (key == "point.dist.min")
-    k.dist_min = number(key, value, file, line_no);
-  else if (key == "shift.y")
-    k.shift_y = number(key, value, file, line_no);
-  else if (key == "shift.z")
-    k.shift_z = number(key, value, file, line_no);
-  else if (key == "rotate")
-    k.rotate = number(key, value, file, line_no);
-  else if (key == "bound.y.min")
-    k.bymin = number(key, value, file, line_no);
-  else if (key == "bound.y.max")
-    k.bymax = number(key, value, file, line_no);
-  else if (key == "bound.z.min")
-    k.bzmin = number(key, value, file, line_no);
-  else if (key == "bound.z.max")
-    k.bzmax = number(key, value, file, line_no);
-  else if (key == "mirror.y")
-    k.mirror_y = flag(key, value, file, line_no);
-  else if (key == "mirror.z")
-    k.mirror_z = flag(key, value, file, line_no);
-  else if (key == "inversion")
-    k.inversion = flag(key, value, file, line_no);
-  else if (key == "units.len.f") {
+  struct Number {
+    const char* key;
+    double Keywords::*field;
+  };
+  static constexpr Number kNumbers[] = {
+      {"point.dist.min", &Keywords::dist_min}, {"shift.y", &Keywords::shift_y},
+      {"shift.z", &Keywords::shift_z},         {"rotate", &Keywords::rotate},
+      {"bound.y.min", &Keywords::bymin},       {"bound.y.max", &Keywords::bymax},
+      {"bound.z.min", &Keywords::bzmin},       {"bound.z.max", &Keywords::bzmax}};
+  struct Flag {
+    const char* key;
+    bool Keywords::*field;
+  };
+  static constexpr Flag kFlags[] = {{"mirror.y", &Keywords::mirror_y},
+                                    {"mirror.z", &Keywords::mirror_z},
+                                    {"inversion", &Keywords::inversion}};
+  for (const Number& n : kNumbers)
+    if (key == n.key) {
+      k.*n.field = number(key, value, file, line_no);
+      return;
+    }
+  for (const Flag& f : kFlags)
+    if (key == f.key) {
+      k.*f.field = flag(key, value, file, line_no);
+      return;
+    }
+  if (key == "units.len.f") {
     k.len_f = number(key, value, file, line_no);
     k.len_f_given = true;
     if (!(k.len_f > 0.0))
@@ -187,14 +187,14 @@ inline Contents parse_contents(std::string_view text, const std::string& file) {
       seen_points = true;
       continue;
     }
-    const auto eq = line.find('=');
-    if (eq == std::string_view::npos)
+    const auto key_value = formats::split_key_value(line);
+    if (!key_value)
       throw InputError(file, line_no,
                        "'" + std::string(line) +
                            "' is neither a keyword (key = value) nor a block marker: check the "
                            "SIMPACK file");
-    const std::string key(trim_blanks(line.substr(0, eq)));
-    const std::string_view value = trim_blanks(line.substr(eq + 1));
+    const std::string key(key_value->first);
+    const std::string_view value = key_value->second;
     if (block == Block::kHeader)
       read_header_keyword(key, value, file, line_no, c);
     else if (block == Block::kSpline)

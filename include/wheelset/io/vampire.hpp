@@ -20,6 +20,7 @@
 
 #include "wheelset/detail/format.hpp"
 #include "wheelset/error.hpp"
+#include "wheelset/io/detail/orientation.hpp"
 #include "wheelset/io/detail/text.hpp"
 #include "wheelset/io/format.hpp"
 #include "wheelset/io/normalise.hpp"
@@ -217,16 +218,8 @@ inline ProfileReadReport parse_vampire_profile(std::string_view text, const std:
       notes.push_back("no TREADDATUM or FLANGEBACK: lateral origin as in the file");
     }
   } else if (p.size() >= 2) {
-    // Rail: the head's top is the vertical extreme next to the middle of the lateral range.
-    const auto [lo_it, hi_it] = std::minmax_element(
-        p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
-    const double mid = 0.5 * (lo_it->x + hi_it->x);
-    const auto near_mid = std::min_element(p.begin(), p.end(), [&](const auto& a, const auto& b) {
-      return std::abs(a.x - mid) < std::abs(b.x - mid);
-    });
-    const auto [zlo, zhi] = std::minmax_element(
-        p.begin(), p.end(), [](const auto& a, const auto& b) { return a.z < b.z; });
-    if (near_mid->z - zlo->z <= zhi->z - near_mid->z) {
+    // Rail: up or down from the shape; Vampire's own sense (its writer's) is down.
+    if (detail::formats::rail_axis_points_down(p, /*if_even=*/true)) {
       for (auto& q : p) q.z = -q.z;
       notes.push_back("rail: vertical down, z_up = -z");
     } else {

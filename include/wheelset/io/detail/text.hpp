@@ -2,13 +2,16 @@
 // file, comments, fields, numbers with located errors.
 #pragma once
 
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "wheelset/detail/format.hpp"
@@ -80,6 +83,29 @@ inline double parse_value(const std::string& file, int line, std::string_view te
                      what + " '" + std::string(text) +
                          "' is not a number: write a plain decimal number such as 12.5 or 1.2e-3");
   return v;
+}
+
+// The first two of the `fields` of a data row as numbers (`names` says which in messages: "y
+// value", "z value"), the row checked first to have `min_fields` to `max_fields` fields; else
+// InputError "<count><count_problem>", e.g. " columns in a point row; ... rows are 'y z'".
+inline std::array<double, 2> parse_pair_row(const std::vector<std::string_view>& fields,
+                                            std::size_t min_fields, std::size_t max_fields,
+                                            const std::string& file, int line,
+                                            std::string_view count_problem,
+                                            const std::array<const char*, 2>& names) {
+  if (fields.size() < min_fields || fields.size() > max_fields)
+    throw InputError(file, line, std::to_string(fields.size()) + std::string(count_problem));
+  const double first = parse_value(file, line, fields[0], names[0]);
+  const double second = parse_value(file, line, fields[1], names[1]);
+  return {first, second};
+}
+
+// A line `key = value` split at its first '=', both sides without blanks; none without a '='.
+inline std::optional<std::pair<std::string_view, std::string_view>> split_key_value(
+    std::string_view line) {
+  const auto eq = line.find('=');
+  if (eq == std::string_view::npos) return std::nullopt;
+  return std::pair{trim_blanks(line.substr(0, eq)), trim_blanks(line.substr(eq + 1))};
 }
 
 inline std::string_view strip_comment(std::string_view line, char mark) {
