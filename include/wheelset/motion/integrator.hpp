@@ -228,6 +228,17 @@ class KinematicIntegrator {
 
   // The true contact at the start of an orbit: continued from the centred state in small steps,
   // with the global check after each (switching to a competing contact that would penetrate).
+  // Not ContactFunctions' continuation (contact/functions.hpp), although both continue along y
+  // with a global check, a jump guess and step halving: the start states, and so every orbit,
+  // depend on how this one differs. Here the step (start_step) halves after a failure, down to
+  // 1e-4 of it, and doubles back to full after each success (ContactFunctions bisects a failed
+  // table step recursively, 10 levels deep, and never grows it); a penetration (below −1e-12 m,
+  // not penetration_tolerance) or a failed solve switches branches at the end of the step, from
+  // the penetrating state or from the last good one, without locating the jump by bisection,
+  // without the min_jump test of a steep slide, the retries further along, the test for a fold
+  // hopped between two points (hopped_a_fold) or a record of the jump; a yaw amplitude is
+  // continued in ψ at y = 0, which the tables never do. Shared: the choice of the side
+  // (lowest_side) and jump_guess.
   ContactState start_state(double amplitude, AmplitudeKind kind) const {
     ContactState s = solver_.solve_at_lateral(0.0, 0.0);
     const double full = std::copysign(options_.start_step, amplitude);
