@@ -34,6 +34,8 @@
 #include <string>
 #include <vector>
 
+#include "wheelset/side.hpp"
+
 namespace wheelset::cli {
 
 struct Options;
@@ -58,14 +60,14 @@ struct ReplicaNumbers {
   std::vector<double> wavelength;      // [m] per backbone entry
   std::vector<double> orbit_conicity;  // tan γe = 4π² r d / L², per backbone entry
   std::vector<double> jumps;           // [m] lateral positions of the jumps within 6 mm
-  std::vector<int> jump_sides;         // their sides (0 left wheel, 1 right wheel)
+  std::vector<Side> jump_sides;        // their sides
   std::string failure;                 // why the replica gave no numbers at all
 };
 
 // One jump of the nominal contact functions within 6 mm, and where the replicas put it.
 struct JumpSpread {
   double nominal = 0.0;  // [m]
-  int side = 0;
+  Side side = Side::kLeft;
   Spread lateral;  // [m] over the replicas that have a jump of that side within 0.5 mm of it
 };
 

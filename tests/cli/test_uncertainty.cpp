@@ -139,13 +139,13 @@ std::pair<std::string, std::string> measured_pair(std::uint64_t seed) {
     options.kind = kind;
     errors.seed = s;
     const ProfilePoints p = simulate_measurement(read_profile_any(file, options).points, errors);
-    const auto path = folder / (std::string(kind == ProfileKind::wheel ? "wheel_" : "rail_") +
+    const auto path = folder / (std::string(kind == ProfileKind::kWheel ? "wheel_" : "rail_") +
                                 std::to_string(seed) + ".csv");
-    write_profile(path, p, kind, ProfileFormat::csv);
+    write_profile(path, p, kind, ProfileFormat::kCsv);
     return path.string();
   };
-  return {one(kProfiles + "/S1002.csv", ProfileKind::wheel, seed),
-          one(kProfiles + "/UIC60.csv", ProfileKind::rail, 1'000'000 + seed)};
+  return {one(kProfiles + "/S1002.csv", ProfileKind::kWheel, seed),
+          one(kProfiles + "/UIC60.csv", ProfileKind::kRail, 1'000'000 + seed)};
 }
 
 // No missed jumps on measured profiles at the default smoothing: the competing-contact check

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/geometries.hpp"
 #include "../support/least_squares_rates.hpp"
 #include "wheelset/contact/tracker.hpp"
 #include "wheelset/motion/linear.hpp"
@@ -31,15 +32,12 @@ using namespace wheelset;
 
 constexpr double kR = 0.46, kD = 0.75, kH = 0.05;
 
-ContactGeometry cone_on_knife_edge() {  // crown radius 1 µm stands in for a knife edge
-  return ContactGeometry::local(
-      kR, kD, ProfileCurve(Line{0.0, kH}, -0.05, 0.05, "cone"),
-      ProfileCurve(CircularArc::through_origin(kH, -1e-6), -4e-7, 4e-7, "knife"));
+// The shared local pairs have r = kR, d = kD (tests/support/geometries.hpp).
+ContactGeometry cone_on_knife_edge() {
+  return test_support::knife_edge(kH);
 }
 ContactGeometry cone_on_crown() {
-  return ContactGeometry::local(
-      kR, kD, ProfileCurve(Line{0.0, kH}, -0.05, 0.05, "cone"),
-      ProfileCurve(CircularArc::through_origin(kH, -0.3), -0.03, 0.03, "crown"));
+  return test_support::cone_on_crown(kH, 0.3);
 }
 ContactGeometry arc_on_arc() {
   return ContactGeometry::local(
@@ -231,22 +229,22 @@ TEST(Integrator, FoldFunctionIsTheCurvatureOfTheCircleMinimumGap) {
     const ContactTracker tracker(g, GlobalCheckOptions{});
     ContactState s = solver.solve_at_lateral(2e-3, 0.0);
     ASSERT_TRUE(s.ok());
-    for (int side = 0; side < 2; ++side)
+    for (const Side side : kBothSides)
       EXPECT_NEAR(tracker.fold_function(s, side), solver.gap_curvature(s, side),
                   1e-9 * std::abs(solver.gap_curvature(s, side)));
     s = solver.solve_at_lateral(2e-3, 2e-2, s);
     ASSERT_TRUE(s.ok());
-    for (int side = 0; side < 2; ++side) {
+    for (const Side side : kBothSides) {
       const SideGap gap(g, s, side);
       const double h = 2e-4, c = s.chi(side), d = s.delta(side);
       const double second =
           (gap.circle(c + h, d).first - 2 * gap.circle(c, d).first + gap.circle(c - h, d).first) /
           (h * h);
       const double fold = tracker.fold_function(s, side);
-      EXPECT_NEAR(fold / second, 1.0, 1e-5) << side;
+      EXPECT_NEAR(fold / second, 1.0, 1e-5) << index(side);
       // The coupling is real at this yaw: G_χχ alone differs.
-      std::printf("side %d: fold function %.6f, circle-minimum curvature %.6f, G_chichi %.6f\n",
-                  side, fold, second, solver.gap_curvature(s, side));
+      std::printf("side %zu: fold function %.6f, circle-minimum curvature %.6f, G_chichi %.6f\n",
+                  index(side), fold, second, solver.gap_curvature(s, side));
     }
   }
 }

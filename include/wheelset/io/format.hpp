@@ -15,22 +15,22 @@
 #include <vector>
 
 #include "wheelset/profile/points.hpp"
+#include "wheelset/side.hpp"
 
 namespace wheelset {
 
-enum class ProfileKind { wheel, rail };
-enum class ProfileFormat { csv, simpack, miniprof, gensys, vampire };
-enum class ProfileSide { left, right };
+enum class ProfileKind { kWheel, kRail };
+enum class ProfileFormat { kCsv, kSimpack, kMiniprof, kGensys, kVampire };
 
 inline const char* profile_format_name(ProfileFormat f) {
   switch (f) {
-    case ProfileFormat::simpack:
+    case ProfileFormat::kSimpack:
       return "SIMPACK";
-    case ProfileFormat::miniprof:
+    case ProfileFormat::kMiniprof:
       return "MiniProf";
-    case ProfileFormat::gensys:
+    case ProfileFormat::kGensys:
       return "GENSYS";
-    case ProfileFormat::vampire:
+    case ProfileFormat::kVampire:
       return "Vampire";
     default:
       return "CSV";
@@ -39,7 +39,7 @@ inline const char* profile_format_name(ProfileFormat f) {
 
 struct ProfileReadReport {
   ProfilePoints points;  // normalised, metres, lateral strictly increasing
-  ProfileKind kind = ProfileKind::wheel;
+  ProfileKind kind = ProfileKind::kWheel;
   std::string format;  // "SIMPACK", "MiniProf", "MiniProf 101", "GENSYS", "Vampire", "CSV"
   std::vector<std::string> notes;  // what was applied and dropped, in order
 };
@@ -50,7 +50,7 @@ struct ProfileFormatOptions {
   std::size_t min_points = 10;         // after trimming
   double fold_noise = 5e-5;            // [m] smaller steps back of the lateral coordinate are noise
   std::optional<ProfileFormat> format;  // overrides the format detection (extension, content)
-  std::optional<ProfileSide> side;      // the side read from a file with both (Vampire); left
+  std::optional<Side> side;             // the side read from a file with both (Vampire); left
   bool repair_zigzags = true;           // repair zig-zags of stitched measurements
   double zigzag_max_depth = 1e-3;       // [m] deeper steps back are fold-backs (trimmed)
 };

@@ -20,6 +20,7 @@
 
 #include "wheelset/detail/format.hpp"
 #include "wheelset/error.hpp"
+#include "wheelset/io/detail/orientation.hpp"
 #include "wheelset/io/detail/text.hpp"
 #include "wheelset/io/format.hpp"
 #include "wheelset/io/normalise.hpp"
@@ -73,7 +74,7 @@ inline ProfileReadReport parse_vampire_profile(std::string_view text, const std:
       const std::string word = detail::formats::upper(f.front());
       if (word == "WHEELPROFILE" || word == "RAILPROFILE") {
         header_line = line_no;
-        kind = word == "WHEELPROFILE" ? ProfileKind::wheel : ProfileKind::rail;
+        kind = word == "WHEELPROFILE" ? ProfileKind::kWheel : ProfileKind::kRail;
       } else if (title.size() < 200) {
         title += (title.empty() ? "" : " / ") + std::string(line.substr(0, 200));
       }
@@ -137,7 +138,7 @@ inline ProfileReadReport parse_vampire_profile(std::string_view text, const std:
     kind = options.kind;
     notes.push_back("kind given by the caller");
   } else {
-    notes.push_back(std::string(*kind == ProfileKind::wheel ? "WHEELPROFILE" : "RAILPROFILE") +
+    notes.push_back(std::string(*kind == ProfileKind::kWheel ? "WHEELPROFILE" : "RAILPROFILE") +
                     " (line " + std::to_string(header_line) + ")");
   }
   if (!ignored.empty()) {
@@ -146,7 +147,7 @@ inline ProfileReadReport parse_vampire_profile(std::string_view text, const std:
     if (ignored.size() > 6) list += ", ...";
     notes.push_back("ignored: " + list);
   }
-  const bool right = options.side == ProfileSide::right;
+  const bool right = options.side == Side::kRight;
   std::vector<detail::formats::RawPoint> p;
   double side_difference = 0.0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -169,7 +170,7 @@ inline ProfileReadReport parse_vampire_profile(std::string_view text, const std:
         " columns" + (options.side ? ", side given by the caller" : ", the default") +
         "); the sides differ by up to " + detail::format_mm(side_difference * 1e-3) + " mm");
   notes.push_back("units: mm; assumed axes: lateral toward the field side, vertical downward");
-  if (p.size() >= 2 && *kind == ProfileKind::wheel) {
+  if (p.size() >= 2 && *kind == ProfileKind::kWheel) {
     // Vertical sense from the shape: the flange is far from the tread's median radius.
     std::vector<double> zs;
     for (const auto& q : p) zs.push_back(q.z);
@@ -217,16 +218,8 @@ inline ProfileReadReport parse_vampire_profile(std::string_view text, const std:
       notes.push_back("no TREADDATUM or FLANGEBACK: lateral origin as in the file");
     }
   } else if (p.size() >= 2) {
-    // Rail: the head's top is the vertical extreme next to the middle of the lateral range.
-    const auto [lo_it, hi_it] = std::minmax_element(
-        p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
-    const double mid = 0.5 * (lo_it->x + hi_it->x);
-    const auto near_mid = std::min_element(p.begin(), p.end(), [&](const auto& a, const auto& b) {
-      return std::abs(a.x - mid) < std::abs(b.x - mid);
-    });
-    const auto [zlo, zhi] = std::minmax_element(
-        p.begin(), p.end(), [](const auto& a, const auto& b) { return a.z < b.z; });
-    if (near_mid->z - zlo->z <= zhi->z - near_mid->z) {
+    // Rail: up or down from the shape; Vampire's own sense (its writer's) is down.
+    if (detail::formats::rail_axis_points_down(p, /*if_even=*/true)) {
       for (auto& q : p) q.z = -q.z;
       notes.push_back("rail: vertical down, z_up = -z");
     } else {

@@ -2,13 +2,16 @@
 // file, comments, fields, numbers with located errors.
 #pragma once
 
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "wheelset/detail/format.hpp"
@@ -75,11 +78,34 @@ inline std::vector<std::string> read_lines(const std::filesystem::path& path) {
 inline double parse_value(const std::string& file, int line, std::string_view text,
                           const std::string& what) {
   double v = 0.0;
-  if (parse_number(text, v) != NumberStatus::ok || !std::isfinite(v))
+  if (parse_number(text, v) != NumberStatus::kOk || !std::isfinite(v))
     throw InputError(file, line,
                      what + " '" + std::string(text) +
                          "' is not a number: write a plain decimal number such as 12.5 or 1.2e-3");
   return v;
+}
+
+// The first two of the `fields` of a data row as numbers (`names` says which in messages: "y
+// value", "z value"), the row checked first to have `min_fields` to `max_fields` fields; else
+// InputError "<count><count_problem>", e.g. " columns in a point row; ... rows are 'y z'".
+inline std::array<double, 2> parse_pair_row(const std::vector<std::string_view>& fields,
+                                            std::size_t min_fields, std::size_t max_fields,
+                                            const std::string& file, int line,
+                                            std::string_view count_problem,
+                                            const std::array<const char*, 2>& names) {
+  if (fields.size() < min_fields || fields.size() > max_fields)
+    throw InputError(file, line, std::to_string(fields.size()) + std::string(count_problem));
+  const double first = parse_value(file, line, fields[0], names[0]);
+  const double second = parse_value(file, line, fields[1], names[1]);
+  return {first, second};
+}
+
+// A line `key = value` split at its first '=', both sides without blanks; none without a '='.
+inline std::optional<std::pair<std::string_view, std::string_view>> split_key_value(
+    std::string_view line) {
+  const auto eq = line.find('=');
+  if (eq == std::string_view::npos) return std::nullopt;
+  return std::pair{trim_blanks(line.substr(0, eq)), trim_blanks(line.substr(eq + 1))};
 }
 
 inline std::string_view strip_comment(std::string_view line, char mark) {
@@ -108,7 +134,7 @@ inline std::string upper(std::string_view s) {
 
 inline bool is_number(std::string_view s) {
   double v = 0.0;
-  return parse_number(s, v) == NumberStatus::ok;
+  return parse_number(s, v) == NumberStatus::kOk;
 }
 
 // Kind from the caller, else from the extension (`wheel_ext`, `rail_ext`), else an error.
@@ -122,11 +148,11 @@ inline ProfileKind kind_from(const ProfileFormatOptions& options, const std::fil
   const std::string ext = lower_ext(path);
   if (ext == wheel_ext) {
     notes.push_back("wheel (extension " + ext + ")");
-    return ProfileKind::wheel;
+    return ProfileKind::kWheel;
   }
   if (ext == rail_ext) {
     notes.push_back("rail (extension " + ext + ")");
-    return ProfileKind::rail;
+    return ProfileKind::kRail;
   }
   throw InputError(file, 0,
                    "cannot tell wheel from rail (extension neither " + std::string(wheel_ext) +
