@@ -58,15 +58,21 @@ std::vector<std::vector<double>> read_columns(const std::filesystem::path& p) {
   return rows;
 }
 
+const std::filesystem::path kReferenceDir =
+    std::filesystem::path(WHEELSET_SHARED_DIR) / "refdata/en15302-2008";
+
+// The rows of the standard's file dr_ce_<case><suffix> (EN 15302:2008 reference data).
+std::vector<std::vector<double>> reference(const char* name, const char* suffix) {
+  return read_columns(kReferenceDir / (std::string("dr_ce_") + name + suffix));
+}
+
 class En15302Conicity : public ::testing::TestWithParam<Case> {};
 
 TEST_P(En15302Conicity, NonlinearMethodFromTheStandardsDeltaR) {
   const Case c = GetParam();
-  const std::filesystem::path dir =
-      std::filesystem::path(WHEELSET_SHARED_DIR) / "refdata/en15302-2008";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no reference data at " << dir;
-  const auto dr_rows = read_columns(dir / (std::string("dr_ce_") + c.name + ".dat"));
-  const auto bench = read_columns(dir / (std::string("dr_ce_") + c.name + "_bench.dat"));
+  if (!std::filesystem::exists(kReferenceDir)) GTEST_SKIP() << "no data at " << kReferenceDir;
+  const auto dr_rows = reference(c.name, ".dat");
+  const auto bench = reference(c.name, "_bench.dat");
   const int n = static_cast<int>(std::round((c.last_mm - c.first_mm) / 0.1)) + 1;
   ASSERT_EQ(static_cast<int>(dr_rows.size()), n) << c.name;
   std::vector<double> y, dr;
@@ -112,26 +118,29 @@ struct EndToEndCase {
   const char* right_wheel;
 };
 
+// The standard's track: rail A as published (pre-inclined 1:20), gauge 1435.16 mm.
+TrackSetup en15302_setup(double nominal_radius) {
+  TrackSetup setup;
+  setup.rail_inclination = 0.0;
+  setup.rail_origin_lateral = 0.75;
+  setup.nominal_radius = nominal_radius;
+  return setup;
+}
+
 Track en15302_track(const std::string& wheel) {
   auto profile = [](const std::string& name) {
     return ProfileCurve::from_points(
         read_profile_csv(std::filesystem::path(WHEELSET_PROFILE_DIR) / (name + ".csv")));
   };
-  TrackSetup setup;
-  setup.rail_inclination = 0.0;      // rail A is pre-inclined 1:20
-  setup.rail_origin_lateral = 0.75;  // gauge 1435.16 mm
-  setup.nominal_radius = 0.46;
-  return Track(profile("EN15302_Wheel" + wheel), profile("EN15302_RailA"), setup);
+  return Track(profile("EN15302_Wheel" + wheel), profile("EN15302_RailA"), en15302_setup(0.46));
 }
 
 class En15302EndToEnd : public ::testing::TestWithParam<EndToEndCase> {};
 
 TEST_P(En15302EndToEnd, ConicityFromGeneratedProfiles) {
   const EndToEndCase c = GetParam();
-  const std::filesystem::path dir =
-      std::filesystem::path(WHEELSET_SHARED_DIR) / "refdata/en15302-2008";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no reference data at " << dir;
-  const auto bench = read_columns(dir / (std::string("dr_ce_") + c.name + "_bench.dat"));
+  if (!std::filesystem::exists(kReferenceDir)) GTEST_SKIP() << "no data at " << kReferenceDir;
+  const auto bench = reference(c.name, "_bench.dat");
   const Track left = en15302_track(c.left_wheel), right = en15302_track(c.right_wheel);
   const DeltaRFunction f = delta_r_function(independent_wheels_delta_r(left, right, 0.0075, 1e-4));
   double worst = 0;
@@ -181,12 +190,8 @@ Track measured_track(const std::string& wheel, double r0, std::uint64_t seed) {
     EXPECT_GT(options.filter_wavelength, 0.0) << name << ": noise not recognised";
     return ProfileCurve::from_points(clean_profile(points, options).points);
   };
-  TrackSetup setup;
-  setup.rail_inclination = 0.0;      // rail A is pre-inclined 1:20
-  setup.rail_origin_lateral = 0.75;  // gauge 1435.16 mm
-  setup.nominal_radius = r0;
   return Track(measured("EN15302_Wheel" + wheel, seed), measured("EN15302_RailA", seed + 500),
-               setup);
+               en15302_setup(r0));
 }
 
 class En15302UnderNoise : public ::testing::TestWithParam<NoisyCase> {};
@@ -206,10 +211,8 @@ std::vector<std::uint64_t> noise_seeds() {
 
 TEST_P(En15302UnderNoise, ConicityStaysInsideTheToleranceWindow) {
   const NoisyCase c = GetParam();
-  const std::filesystem::path dir =
-      std::filesystem::path(WHEELSET_SHARED_DIR) / "refdata/en15302-2008";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no reference data at " << dir;
-  const auto bench = read_columns(dir / (std::string("dr_ce_") + c.name + "_bench.dat"));
+  if (!std::filesystem::exists(kReferenceDir)) GTEST_SKIP() << "no data at " << kReferenceDir;
+  const auto bench = reference(c.name, "_bench.dat");
   double worst = 0, worst_margin = 1;
   const std::vector<std::uint64_t> seeds = noise_seeds();
   for (const std::uint64_t seed : seeds) {
