@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include "analysis.hpp"
@@ -56,19 +57,23 @@ int input_error(const std::string& what) {
   return 1;
 }
 
-}  // namespace
+// The options whose counts parse_options() needs after parsing.
+struct OptionHandles {
+  CLI::Option* yaw;
+  CLI::Option* amplitudes;
+};
 
-int run_cli(int argc, char** argv) {
-  if (argc > 1 && std::string(argv[1]) == "perturb") return run_perturb(argc - 1, argv + 1);
-  Options o;
-  CLI::App app{
-      "wheelset-kin: exact nonlinear kinematics of a railway wheelset on straight track.\n"
-      "Places the wheel and rail profiles on the track, finds the centred contact globally and\n"
-      "reports r, d, h and the local profile derivatives; the linear frequency (corrected eq. 8)\n"
-      "and Klingel's; the Taylor coefficients of eq. (6), kappa and beta; the contact functions\n"
-      "with their jumps; the nonlinear oscillation through the jumps (CVODE) and the equivalent\n"
-      "conicity (EN 15302 methods beside the exact 3D value).",
-      "wheelset-kin"};
+constexpr const char* kDescription =
+    "wheelset-kin: exact nonlinear kinematics of a railway wheelset on straight track.\n"
+    "Places the wheel and rail profiles on the track, finds the centred contact globally and\n"
+    "reports r, d, h and the local profile derivatives; the linear frequency (corrected eq. 8)\n"
+    "and Klingel's; the Taylor coefficients of eq. (6), kappa and beta; the contact functions\n"
+    "with their jumps; the nonlinear oscillation through the jumps (CVODE) and the equivalent\n"
+    "conicity (EN 15302 methods beside the exact 3D value).";
+
+// The option definitions: the CLI11 options of an Options, their checks and exclusions. Returns
+// the options whose counts the validation needs.
+OptionHandles define_options(CLI::App& app, Options& o) {
   app.footer(
       "Examples:\n"
       "  wheelset-kin --profile profiles/S1002.csv --rail profiles/UIC60.csv\n"
@@ -197,12 +202,18 @@ int run_cli(int argc, char** argv) {
   app.add_flag("--verbose,-v", o.verbose,
                "say on stderr what the profile readers applied (mirror, units, trimming)");
   app.set_version_flag("--version", std::string("wheelset-kin ") + WHEELSET_VERSION);
+  return {yaw_option, amplitudes_option};
+}
 
+// The validation of the option combinations (after CLI11's own checks). Returns the exit code
+// when the run ends here (help, version, usage error), nothing when it goes on.
+std::optional<int> parse_options(CLI::App& app, const OptionHandles& handles, int argc, char** argv,
+                                 Options& o) {
   try {
     app.parse(argc, argv);
     if (o.dr_table.empty() && o.local.empty() && (o.wheel_file.empty() || o.rail_file.empty()))
       throw CLI::RequiredError("--profile and --rail (or --local, or --dr-table)");
-    if (yaw_option->count() > 0 && amplitudes_option->count() == 0) o.amplitudes_mm.clear();
+    if (handles.yaw->count() > 0 && handles.amplitudes->count() == 0) o.amplitudes_mm.clear();
     if (!o.local.empty()) (void)parse_local_specification(o.local);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
@@ -211,56 +222,73 @@ int run_cli(int argc, char** argv) {
     std::cerr << "wheelset-kin: " << e.what() << "\nRun with --help for more information.\n";
     return 2;
   }
-  o.progress = !o.quiet && isatty(fileno(stderr));
+  return std::nullopt;
+}
 
+// Dispatch, --dr-table: the equivalent conicity of a delta-r table alone.
+int run_dr_table(const Options& o) {
+  const auto table = conicity_table(DeltaRFunction::read(o.dr_table));
+  if (o.quiet) return 0;
+  if (o.format == "json") {
+    nlohmann::json j;
+    j["schema"] = "wheelset-kin/1";
+    j["input"] = {{"dr_table", o.dr_table}};
+    j["conicity"] = conicity_json(table);
+    std::cout << j.dump(2) << '\n';
+  } else {
+    fmt::print("Equivalent conicity of {}\n", o.dr_table);
+    print_conicity(table);
+  }
+  return 0;
+}
+
+// Output: the notes on stderr (--force-replace, a kept earlier result, --verbose timings).
+void print_run_notes(const Options& o, const Result& res, const ReplaceOutcome& outcome,
+                     std::chrono::steady_clock::time_point before_output) {
+  if (!outcome.moved_aside.empty() && !o.quiet)
+    fmt::print(stderr, "wheelset-kin: --force-replace: the earlier {} was moved to {}\n", o.out_dir,
+               outcome.moved_aside.string());
+  if (!outcome.old_kept.empty())
+    fmt::print(stderr,
+               "wheelset-kin: warning: the earlier result changed during the run and was kept "
+               "at {}; delete it when it is not needed\n",
+               outcome.old_kept.string());
+  if (o.verbose) {
+    for (const auto& [stage, seconds] : res.timings)
+      fmt::print(stderr, "wheelset-kin: {:<36} {:7.3f} s\n", stage, seconds);
+    if (!o.out_dir.empty())
+      fmt::print(
+          stderr, "wheelset-kin: {:<36} {:7.3f} s\n", "output folder",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - before_output).count());
+  }
+}
+
+// Dispatch, the main job: compute, the --out folder, then the report (text or JSON) on stdout.
+int run_analysis(const Options& o) {
+  if (!o.out_dir.empty()) check_output_folder(o);
+  Progress progress(o.progress);
+  const auto report = [&](const std::string& stage, std::size_t done, std::size_t total) {
+    progress(stage, done, total);
+  };
+  const Result res = compute(o, report);
+  const auto before_output = std::chrono::steady_clock::now();
+  ReplaceOutcome outcome;
+  if (!o.out_dir.empty()) outcome = write_output_folder(o, res, report);
+  progress.clear();
+  print_run_notes(o, res, outcome, before_output);
+  if (o.quiet) return 0;
+  if (o.format == "json")
+    std::cout << to_json(o, res).dump(2) << '\n';
+  else
+    print_text(o, res);
+  return 0;
+}
+
+// Dispatch of a validated Options (--dr-table or the main job), its errors as exit codes.
+int run_validated(const Options& o) {
   try {
-    if (!o.dr_table.empty()) {
-      const auto table = conicity_table(DeltaRFunction::read(o.dr_table));
-      if (o.quiet) return 0;
-      if (o.format == "json") {
-        nlohmann::json j;
-        j["schema"] = "wheelset-kin/1";
-        j["input"] = {{"dr_table", o.dr_table}};
-        j["conicity"] = conicity_json(table);
-        std::cout << j.dump(2) << '\n';
-      } else {
-        fmt::print("Equivalent conicity of {}\n", o.dr_table);
-        print_conicity(table);
-      }
-      return 0;
-    }
-    if (!o.out_dir.empty()) check_output_folder(o);
-    Progress progress(o.progress);
-    const auto report = [&](const std::string& stage, std::size_t done, std::size_t total) {
-      progress(stage, done, total);
-    };
-    const Result res = compute(o, report);
-    const auto before_output = std::chrono::steady_clock::now();
-    ReplaceOutcome outcome;
-    if (!o.out_dir.empty()) outcome = write_output_folder(o, res, report);
-    progress.clear();
-    if (!outcome.moved_aside.empty() && !o.quiet)
-      fmt::print(stderr, "wheelset-kin: --force-replace: the earlier {} was moved to {}\n",
-                 o.out_dir, outcome.moved_aside.string());
-    if (!outcome.old_kept.empty())
-      fmt::print(stderr,
-                 "wheelset-kin: warning: the earlier result changed during the run and was kept "
-                 "at {}; delete it when it is not needed\n",
-                 outcome.old_kept.string());
-    if (o.verbose) {
-      for (const auto& [stage, seconds] : res.timings)
-        fmt::print(stderr, "wheelset-kin: {:<36} {:7.3f} s\n", stage, seconds);
-      if (!o.out_dir.empty())
-        fmt::print(stderr, "wheelset-kin: {:<36} {:7.3f} s\n", "output folder",
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - before_output)
-                       .count());
-    }
-    if (o.quiet) return 0;
-    if (o.format == "json")
-      std::cout << to_json(o, res).dump(2) << '\n';
-    else
-      print_text(o, res);
-    return 0;
+    if (!o.dr_table.empty()) return run_dr_table(o);
+    return run_analysis(o);
   } catch (const InputError& e) {
     return input_error(e.what());
   } catch (const OutputError& e) {
@@ -274,6 +302,18 @@ int run_cli(int argc, char** argv) {
               << " (please report this with the input files)\n";
     return 1;
   }
+}
+
+}  // namespace
+
+int run_cli(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "perturb") return run_perturb(argc - 1, argv + 1);
+  Options o;
+  CLI::App app{kDescription, "wheelset-kin"};
+  const OptionHandles handles = define_options(app, o);
+  if (const auto exit_code = parse_options(app, handles, argc, argv, o)) return *exit_code;
+  o.progress = !o.quiet && isatty(fileno(stderr));
+  return run_validated(o);
 }
 
 }  // namespace wheelset::cli
