@@ -448,20 +448,9 @@ nlohmann::json pose_json(const Result& res, const PoseResult& pose) {
   return j;
 }
 
-}  // namespace
-
-void print_text(const Options& o, const Result& res) {
+// print_text, linear section: the closed-form linear kinematics and Klingel's.
+void print_linear(const Result& res) {
   const auto& c = res.contact;
-  fmt::print("wheelset-kin {} — exact kinematics of a wheelset on straight track\n\n",
-             WHEELSET_VERSION);
-  print_setup(o, res);
-  if (res.asymmetric) {
-    print_asymmetric(res);
-    return;
-  }
-  print_centred_contact(res.contact, res.local ? nullptr : &*res.track,
-                        "Centred contact (y = yaw = roll = 0), each side");
-
   const auto& k = res.linear;
   fmt::print("Linear kinematics (closed form, corrected eq. 8)\n");
   const bool jump_close = !c.other_minima.empty() && c.other_minima.front().gap < 1e-4;
@@ -480,7 +469,10 @@ void print_text(const Options& o, const Result& res) {
              k.klingel_frequency_ratio);
   fmt::print("  Klingel wavelength       {:12.3f} m   (difference {:+.2f} %)\n",
              k.klingel_wavelength, (k.wavelength / k.klingel_wavelength - 1) * 100);
+}
 
+// print_text, Taylor section: the coefficients of eq. (6), kappa, beta and the validity radius.
+void print_taylor(const Result& res) {
   const auto& tc = res.taylor;
   fmt::print("\nTaylor expansion (eq. 6, per unit spin rate, automatic differentiation)\n");
   fmt::print("  yaw rate    a01 {:12.6g}   a03 {:12.6g}   a21 {:12.6g}\n", tc.a01(), tc.a03(),
@@ -501,7 +493,10 @@ void print_text(const Options& o, const Result& res) {
   if (res.validity.warning)
     fmt::print(
         "  WARNING: below 1 mm: the Taylor coefficients and kappa describe a tiny range only\n");
+}
 
+// print_text, contact-function section: the jumps, the flange contact and the sampled table.
+void print_contact_functions(const Result& res) {
   const auto& t = res.functions;
   fmt::print(
       "\nContact functions (rigid wheelset rolling on both rails, {}; y > 0 toward the "
@@ -542,9 +537,10 @@ void print_text(const Options& o, const Result& res) {
     fmt::print(
         "  (dr with the wheelset rolling; EN 15302 dr with each wheel lowered onto its rail, "
         "no roll)\n");
+}
 
-  if (!res.poses.empty()) print_poses(res);
-
+// print_text, nonlinear section: one row per orbit of the backbone (CVODE).
+void print_backbone(const Result& res) {
   fmt::print("\nNonlinear kinematic oscillation (CVODE, rtol {:.0e}, through the contact jumps)\n",
              res.rtol);
   // The amplitude as given: lateral [mm], or yaw [mrad] (a column only when yaw ones are given).
@@ -575,23 +571,18 @@ void print_text(const Options& o, const Result& res) {
                    : "");
   }
   fmt::print("  (tan ge = 4 pi^2 r d / L^2; closure: state after one period minus the start)\n");
+}
 
-  fmt::print("\nEquivalent conicity (from the {})\n", res.conicity_source);
-  print_conicity(res.conicity);
-  if (res.smoothing) print_smoothing(*res.smoothing);
-  if (res.uncertainty) print_uncertainty(res);
+// print_text, last section: the warnings collected by compute().
+void print_warnings(const Result& res) {
   if (!res.warnings.empty()) {
     fmt::print("\nWarnings\n");
     for (const auto& w : res.warnings) fmt::print("  - {}\n", w);
   }
 }
 
-nlohmann::json to_json(const Options& o, const Result& res) {
-  const auto& c = res.contact;
-  const auto& k = res.linear;
-  nlohmann::json j;
-  j["schema"] = "wheelset-kin/1";
-  j["version"] = WHEELSET_VERSION;
+// to_json, "input" (and "profiles" for files): what was computed, from what.
+void add_input_json(nlohmann::json& j, const Options& o, const Result& res) {
   if (res.local) {
     const auto& s = res.local_spec;
     j["input"] = {{"local", s.text},
@@ -611,52 +602,60 @@ nlohmann::json to_json(const Options& o, const Result& res) {
                   {"rtol", res.rtol}};
     j["profiles"] = profile_noise_json(res);
   }
-  j["nominal"] = nominal_json(c);
-  if (res.asymmetric) {
-    j["input"]["wheel_right_file"] = o.wheel_right_file.empty() ? o.wheel_file : o.wheel_right_file;
-    j["input"]["rail_right_file"] = o.rail_right_file.empty() ? o.rail_file : o.rail_right_file;
-    j["input"]["nominal_radius_right_mm"] = res.track_right->setup().nominal_radius * 1e3;
-    j["nominal_right"] = nominal_json(res.contact_right);
-    j["linear"] = nullptr;
-    j["taylor"] = nullptr;
-    j["backbone"] = nlohmann::json::array();
-    j["contact_functions"] = nlohmann::json::array();
-    j["jumps"] = nlohmann::json::array();
-    nlohmann::json en = nlohmann::json::array();
-    for (const auto& p : res.en15302.points)
-      en.push_back({{"y_mm", p.y * 1e3},
-                    {"delta_r_mm", p.delta_r * 1e3},
-                    {"r_left_mm", p.r_left * 1e3},
-                    {"r_right_mm", p.r_right * 1e3}});
-    j["en15302_delta_r"] = en;
-    nlohmann::json en_jumps = nlohmann::json::array();
-    for (const auto& jp : res.en15302.jumps)
-      en_jumps.push_back({{"y_mm", jp.lateral * 1e3},
-                          {"side", jp.side == Side::kLeft ? "left" : "right"},
-                          {"from_wheel_s_mm", jp.from_wheel_s * 1e3},
-                          {"to_wheel_s_mm", jp.to_wheel_s * 1e3}});
-    j["en15302_jumps"] = en_jumps;
-    j["conicity"] = conicity_json(res.conicity);
-    j["conicity_source"] = res.conicity_source;
-    j["uncertainty"] = res.uncertainty ? uncertainty_json(res) : nlohmann::json(nullptr);
-    j["warnings"] = res.warnings;
-    return j;
-  }
+}
 
-  j["linear"] = {{"alpha", number_or_null(k.frequency_ratio)},
-                 {"wavelength_m", number_or_null(k.wavelength)},
-                 {"klingel_alpha", number_or_null(k.klingel_frequency_ratio)},
-                 {"klingel_wavelength_m", number_or_null(k.klingel_wavelength)},
-                 {"alpha_eq8_as_printed", number_or_null(k.frequency_ratio_printed)}};
+// to_json of different left and right profiles: the right side, the EN 15302 dr and its jumps
+// (the exact 3D sections empty).
+void add_asymmetric_json(nlohmann::json& j, const Options& o, const Result& res) {
+  j["input"]["wheel_right_file"] = o.wheel_right_file.empty() ? o.wheel_file : o.wheel_right_file;
+  j["input"]["rail_right_file"] = o.rail_right_file.empty() ? o.rail_file : o.rail_right_file;
+  j["input"]["nominal_radius_right_mm"] = res.track_right->setup().nominal_radius * 1e3;
+  j["nominal_right"] = nominal_json(res.contact_right);
+  j["linear"] = nullptr;
+  j["taylor"] = nullptr;
+  j["backbone"] = nlohmann::json::array();
+  j["contact_functions"] = nlohmann::json::array();
+  j["jumps"] = nlohmann::json::array();
+  nlohmann::json en = nlohmann::json::array();
+  for (const auto& p : res.en15302.points)
+    en.push_back({{"y_mm", p.y * 1e3},
+                  {"delta_r_mm", p.delta_r * 1e3},
+                  {"r_left_mm", p.r_left * 1e3},
+                  {"r_right_mm", p.r_right * 1e3}});
+  j["en15302_delta_r"] = en;
+  nlohmann::json en_jumps = nlohmann::json::array();
+  for (const auto& jp : res.en15302.jumps)
+    en_jumps.push_back({{"y_mm", jp.lateral * 1e3},
+                        {"side", jp.side == Side::kLeft ? "left" : "right"},
+                        {"from_wheel_s_mm", jp.from_wheel_s * 1e3},
+                        {"to_wheel_s_mm", jp.to_wheel_s * 1e3}});
+  j["en15302_jumps"] = en_jumps;
+}
+
+// to_json, "linear": the closed-form linear kinematics and Klingel's.
+nlohmann::json linear_json(const LinearKinematics& k) {
+  return {{"alpha", number_or_null(k.frequency_ratio)},
+          {"wavelength_m", number_or_null(k.wavelength)},
+          {"klingel_alpha", number_or_null(k.klingel_frequency_ratio)},
+          {"klingel_wavelength_m", number_or_null(k.klingel_wavelength)},
+          {"alpha_eq8_as_printed", number_or_null(k.frequency_ratio_printed)}};
+}
+
+// to_json, "competing_contacts": the other minima of the centred contact (profile files only).
+nlohmann::json competing_contacts_json(const Result& res) {
   nlohmann::json competing = nlohmann::json::array();
   if (!res.local)
-    for (const auto& m : c.other_minima)
+    for (const auto& m : res.contact.other_minima)
       competing.push_back(
           {{"wheel_s_mm", (m.lateral - res.track->taping_line()) * 1e3}, {"gap_mm", m.gap * 1e3}});
-  j["competing_contacts"] = competing;
+  return competing;
+}
+
+// to_json, "contact_functions": the table, every 0.1 mm.
+nlohmann::json contact_functions_json(const ContactFunctionTable& t) {
   nlohmann::json table = nlohmann::json::array();
-  for (std::size_t i = 0; i < res.functions.points.size(); i += 10) {  // every 0.1 mm
-    const auto& p = res.functions.points[i];
+  for (std::size_t i = 0; i < t.points.size(); i += 10) {  // every 0.1 mm
+    const auto& p = t.points[i];
     table.push_back({{"y_mm", p.lateral * 1e3},
                      {"yaw_rad", p.yaw},
                      {"roll_rad", p.roll},
@@ -675,7 +674,61 @@ nlohmann::json to_json(const Options& o, const Result& res) {
                      {"flange_left", p.flange[0]},
                      {"flange_right", p.flange[1]}});
   }
-  j["contact_functions"] = table;
+  return table;
+}
+
+// to_json, "jumps": the contact jumps of the contact-function table.
+nlohmann::json contact_jumps_json(const ContactFunctionTable& t) {
+  nlohmann::json jumps = nlohmann::json::array();
+  for (const auto& jp : t.jumps)
+    jumps.push_back({{"y_mm", jp.lateral * 1e3},
+                     {"side", jp.side == Side::kLeft ? "left" : "right"},
+                     {"from_wheel_s_mm", jp.from_wheel_s * 1e3},
+                     {"to_wheel_s_mm", jp.to_wheel_s * 1e3},
+                     {"from_rail_y_mm", jp.from_rail_y * 1e3},
+                     {"to_rail_y_mm", jp.to_rail_y * 1e3}});
+  return jumps;
+}
+
+// to_json, "taylor": the coefficients of eq. (6), kappa, beta and the validity radius.
+nlohmann::json taylor_json(const Result& res) {
+  const auto& tc = res.taylor;
+  return {{"a01", tc.a01()},
+          {"a03", tc.a03()},
+          {"a21", tc.a21()},
+          {"b10", tc.b10()},
+          {"b30", tc.b30()},
+          {"b12", tc.b12()},
+          {"c00", tc.c00()},
+          {"c20", tc.c20()},
+          {"c02", tc.c02()},
+          {"alpha", number_or_null(tc.frequency_ratio())},
+          {"kappa", tc.kappa()},
+          {"beta_roll", tc.beta_roll()},
+          {"symmetry_zero_size", tc.symmetry_zero_size()},
+          {"validity_lateral_mm", res.validity.lateral * 1e3},
+          {"validity_warning", res.validity.warning},
+          {"validity_note", res.validity.message}};
+}
+
+// to_json, "smoothing_check": one smoothing level.
+nlohmann::json smoothing_level_json(const SmoothingLevel& l) {
+  return nlohmann::json{{"wavelength_mm", l.wavelength_mm},
+                        {"c2w", l.wheel_c[0]},
+                        {"c3w", l.wheel_c[1]},
+                        {"c4w", l.wheel_c[2]},
+                        {"c2r", l.rail_c[0]},
+                        {"c3r", l.rail_c[1]},
+                        {"c4r", l.rail_c[2]},
+                        {"alpha", number_or_null(l.alpha)},
+                        {"conicity_3mm", number_or_null(l.conicity_3mm)}};
+}
+
+// to_json, the sections of the exact 3D kinematics of a symmetric pair.
+void add_symmetric_json(nlohmann::json& j, const Result& res) {
+  j["linear"] = linear_json(res.linear);
+  j["competing_contacts"] = competing_contacts_json(res);
+  j["contact_functions"] = contact_functions_json(res.functions);
   j["contact_functions_yaw"] = {{"yaw_mrad", res.yaw.at_zero * 1e3},
                                 {"yaw_per_mm_mrad", res.yaw.per_metre}};
   nlohmann::json poses = nlohmann::json::array();
@@ -684,57 +737,57 @@ nlohmann::json to_json(const Options& o, const Result& res) {
   if (res.local)
     j["contact_functions_positions"] =
         "local profiles: wheel_s_* is chi and rail_y_* is gamma, from the centred contact";
-  nlohmann::json jumps = nlohmann::json::array();
-  for (const auto& jp : res.functions.jumps)
-    jumps.push_back({{"y_mm", jp.lateral * 1e3},
-                     {"side", jp.side == Side::kLeft ? "left" : "right"},
-                     {"from_wheel_s_mm", jp.from_wheel_s * 1e3},
-                     {"to_wheel_s_mm", jp.to_wheel_s * 1e3},
-                     {"from_rail_y_mm", jp.from_rail_y * 1e3},
-                     {"to_rail_y_mm", jp.to_rail_y * 1e3}});
-  j["jumps"] = jumps;
+  j["jumps"] = contact_jumps_json(res.functions);
   nlohmann::json en = nlohmann::json::array();
   for (const auto& p : res.en15302.points)
     en.push_back({{"y_mm", p.y * 1e3}, {"delta_r_mm", p.delta_r * 1e3}});
   j["en15302_delta_r"] = en;
   if (!res.functions.stopped.empty()) j["contact_functions_note"] = res.functions.stopped;
-  j["conicity"] = conicity_json(res.conicity);
-  j["conicity_source"] = res.conicity_source;
   nlohmann::json backbone = nlohmann::json::array();
   for (const auto& b : res.backbone) backbone.push_back(backbone_json(b));
   j["backbone"] = backbone;
-  const auto& tc = res.taylor;
-  j["taylor"] = {{"a01", tc.a01()},
-                 {"a03", tc.a03()},
-                 {"a21", tc.a21()},
-                 {"b10", tc.b10()},
-                 {"b30", tc.b30()},
-                 {"b12", tc.b12()},
-                 {"c00", tc.c00()},
-                 {"c20", tc.c20()},
-                 {"c02", tc.c02()},
-                 {"alpha", number_or_null(tc.frequency_ratio())},
-                 {"kappa", tc.kappa()},
-                 {"beta_roll", tc.beta_roll()},
-                 {"symmetry_zero_size", tc.symmetry_zero_size()},
-                 {"validity_lateral_mm", res.validity.lateral * 1e3},
-                 {"validity_warning", res.validity.warning},
-                 {"validity_note", res.validity.message}};
-  if (res.smoothing) {
-    auto level = [](const SmoothingLevel& l) {
-      return nlohmann::json{{"wavelength_mm", l.wavelength_mm},
-                            {"c2w", l.wheel_c[0]},
-                            {"c3w", l.wheel_c[1]},
-                            {"c4w", l.wheel_c[2]},
-                            {"c2r", l.rail_c[0]},
-                            {"c3r", l.rail_c[1]},
-                            {"c4r", l.rail_c[2]},
-                            {"alpha", number_or_null(l.alpha)},
-                            {"conicity_3mm", number_or_null(l.conicity_3mm)}};
-    };
-    j["smoothing_check"] = {{"used", level(res.smoothing->used)},
-                            {"other", level(res.smoothing->other)}};
+  j["taylor"] = taylor_json(res);
+  if (res.smoothing)
+    j["smoothing_check"] = {{"used", smoothing_level_json(res.smoothing->used)},
+                            {"other", smoothing_level_json(res.smoothing->other)}};
+}
+
+}  // namespace
+
+void print_text(const Options& o, const Result& res) {
+  fmt::print("wheelset-kin {} — exact kinematics of a wheelset on straight track\n\n",
+             WHEELSET_VERSION);
+  print_setup(o, res);
+  if (res.asymmetric) {
+    print_asymmetric(res);
+    return;
   }
+  print_centred_contact(res.contact, res.local ? nullptr : &*res.track,
+                        "Centred contact (y = yaw = roll = 0), each side");
+  print_linear(res);
+  print_taylor(res);
+  print_contact_functions(res);
+  if (!res.poses.empty()) print_poses(res);
+  print_backbone(res);
+  fmt::print("\nEquivalent conicity (from the {})\n", res.conicity_source);
+  print_conicity(res.conicity);
+  if (res.smoothing) print_smoothing(*res.smoothing);
+  if (res.uncertainty) print_uncertainty(res);
+  print_warnings(res);
+}
+
+nlohmann::json to_json(const Options& o, const Result& res) {
+  nlohmann::json j;
+  j["schema"] = "wheelset-kin/1";
+  j["version"] = WHEELSET_VERSION;
+  add_input_json(j, o, res);
+  j["nominal"] = nominal_json(res.contact);
+  if (res.asymmetric)
+    add_asymmetric_json(j, o, res);
+  else
+    add_symmetric_json(j, res);
+  j["conicity"] = conicity_json(res.conicity);
+  j["conicity_source"] = res.conicity_source;
   j["uncertainty"] = res.uncertainty ? uncertainty_json(res) : nlohmann::json(nullptr);
   j["warnings"] = res.warnings;
   return j;
