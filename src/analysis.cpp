@@ -138,6 +138,229 @@ void finish_uncertainty(const Options& o, Result& res,
         u.failed, u.replicas, u.failure));
 }
 
+// The futures of the stages that run in parallel (std::async) beside compute()'s thread. Their
+// order is that of the locals they replace: destroyed (and so waited for) in reverse.
+struct NominalStages {
+  std::future<ContactFunctionTable> functions;
+  std::future<DeltaRTable> en15302;
+  std::future<std::vector<ReplicaNumbers>> replicas;
+  std::chrono::steady_clock::time_point replicas_started;
+  std::future<std::optional<SmoothingLevel>> smoothing;
+  double other_smoothing = 0.0;
+};
+
+// Reading a profile file: CSV, SIMPACK, MiniProf, ... normalised to the project's conventions.
+ProfilePoints read_measured_profile(const Options& o, const std::string& file, ProfileKind kind) {
+  ProfileFormatOptions options;
+  options.kind = kind;
+  ProfileReadReport r = read_profile_any(file, options);
+  if (o.verbose)
+    for (const auto& note : r.notes) std::cerr << file << ": " << note << '\n';
+  return std::move(r.points);
+}
+
+// Local profiles: the geometry and centred contact as given; the contact functions started.
+void start_local_stages(const Options& o, Result& res, NominalStages& stages) {
+  res.local = true;
+  res.local_spec = parse_local_specification(o.local);  // validated by the CLI already
+  res.geometry = local_geometry(res.local_spec);
+  res.contact = local_contact(res.geometry);
+  stages.functions = std::async(std::launch::async, [&res] {
+    return ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep, res.yaw);
+  });
+  res.conicity_source = "rigid rolling wheelset dr (local profiles: no EN 15302 set-up)";
+}
+
+// The measured pair prepared: read, tilt check, noise, smoothing, placement, centred contact.
+template <class Report>
+void prepare_measured_pair(const Options& o, Result& res, const Report& report) {
+  res.wheel_points = read_measured_profile(o, o.wheel_file, ProfileKind::kWheel);
+  res.rail_points = read_measured_profile(o, o.rail_file, ProfileKind::kRail);
+  // A rail head that is already inclined, inclined again (or mirrored): say so.
+  const std::string tilt = check_rail_inclination(res.rail_points, track_setup(o).rail_inclination);
+  if (!tilt.empty()) res.warnings.push_back(tilt);
+  report("placing the profiles, centred contact", 0, 1);
+  res.wheel_noise = profile_noise(res.wheel_points, o);
+  res.rail_noise = profile_noise(res.rail_points, o);
+  std::vector<std::string> smoothing_notes;
+  res.wheel_smoothed =
+      smoothed_points(res.wheel_points, res.wheel_noise.smoothing_mm, &smoothing_notes);
+  res.rail_smoothed =
+      smoothed_points(res.rail_points, res.rail_noise.smoothing_mm, &smoothing_notes);
+  res.track.emplace(ProfileCurve::from_points(res.wheel_smoothed),
+                    ProfileCurve::from_points(res.rail_smoothed), track_setup(o));
+  if (o.verbose)
+    for (const auto& n : smoothing_notes) std::cerr << n << '\n';
+  res.contact = find_centred_contact(*res.track);
+  res.geometry = symmetric_geometry(res.contact);
+  res.warnings.insert(res.warnings.end(), res.contact.warnings.begin(), res.contact.warnings.end());
+}
+
+// The parallel stages of a measured pair started: the replicas of --uncertainty, the contact
+// functions, the EN 15302 dr and the smoothing check.
+void start_measured_stages(const Options& o, Result& res, NominalStages& stages) {
+  // The replicas of --uncertainty run on all cores beside the nominal stages: they need only
+  // the smoothed points, the noise and the yaw law, which are known from here on.
+  if (const int n = replica_count(o, res); n > 0) {
+    stages.replicas_started = std::chrono::steady_clock::now();
+    Options replica_options = o;
+    replica_options.uncertainty = n;
+    stages.replicas = std::async(std::launch::async, [&res, replica_options] {
+      return run_replicas(replica_options, res, {});
+    });
+  }
+  stages.functions = std::async(std::launch::async, [&res] {
+    return ContactFunctions(*res.track, res.contact,
+                            contact_options(res.wheel_noise, res.rail_noise))
+        .table(kTableHalfWidth, kTableStep, res.yaw);
+  });
+  stages.en15302 = std::async(std::launch::async, [&res] {
+    return independent_wheels_delta_r(*res.track, *res.track, kTableHalfWidth, 1e-4);
+  });
+  res.conicity_source = "EN 15302 dr (independent wheels, no roll)";
+  // The effect of smoothing: the same quantities at a second smoothing level.
+  // Automatic smoothing: twice each profile's wavelength (the level reported is the wheel's).
+  const double used = res.wheel_noise.smoothing_mm;
+  const bool automatic = o.smoothing_check_mm < 0 && o.smoothing_mm < 0 &&
+                         (res.wheel_noise.smoothing_mm > 0 || res.rail_noise.smoothing_mm > 0);
+  const double other_smoothing =
+      o.smoothing_check_mm >= 0 ? o.smoothing_check_mm : (used > 0 ? 2 * used : 1.0);
+  stages.other_smoothing = other_smoothing;
+  const double other_rail = automatic ? 2 * res.rail_noise.smoothing_mm : other_smoothing;
+  if (other_smoothing > 0 && (other_smoothing != used || automatic))
+    stages.smoothing =
+        std::async(std::launch::async,
+                   [&res, &o, other_smoothing, other_rail]() -> std::optional<SmoothingLevel> {
+                     try {
+                       const Track t2 = place(res, o, other_smoothing, other_rail);
+                       return smoothing_level(t2, find_centred_contact(t2), other_smoothing);
+                     } catch (const InputError&) {
+                       return std::nullopt;
+                     }
+                   });
+}
+
+// The backbone: the nonlinear oscillation (CVODE), one orbit per amplitude.
+template <class Report>
+void compute_backbone(const Options& o, Result& res, const Report& report) {
+  IntegratorOptions io;
+  io.relative_tolerance = o.rtol;
+  io.record_trajectory = !o.out_dir.empty();
+  io.global = global_check(res.wheel_noise, res.rail_noise);  // default for generated profiles
+  KinematicIntegrator integrator(res.geometry, io);
+  std::vector<std::pair<AmplitudeKind, double>> amplitudes;
+  for (const double a : o.amplitudes_mm) amplitudes.emplace_back(AmplitudeKind::kLateral, a * 1e-3);
+  for (const double a : o.yaw_amplitudes_rad) amplitudes.emplace_back(AmplitudeKind::kYaw, a);
+  for (std::size_t i = 0; i < amplitudes.size(); ++i) {
+    report("nonlinear orbits (CVODE)", i, amplitudes.size());
+    const auto [kind, a] = amplitudes[i];
+    res.backbone.push_back({kind, a, integrator.orbit(a, kind)});
+  }
+  report("nonlinear orbits (CVODE)", amplitudes.size(), amplitudes.size());
+}
+
+// The rough-profile marking. A measured profile interpolated without smoothing: the noise makes
+// many tiny contact jumps between its bumps; an orbit whose events missed some of them has a
+// closure that cannot be trusted. Such orbits are marked not ok, and the smoothing suggested.
+void mark_rough_orbits(Result& res) {
+  const bool rough =
+      !res.local && ((res.wheel_noise.measured && res.wheel_noise.smoothing_mm <= 0) ||
+                     (res.rail_noise.measured && res.rail_noise.smoothing_mm <= 0));
+  if (!rough) return;
+  int marked = 0;
+  for (auto& b : res.backbone)
+    if (b.orbit.ok && b.orbit.missed_jumps > 0) {
+      b.orbit.ok = false;
+      b.orbit.message = fmt::format(
+          "the profile is too rough for exact kinematics: {} contact jump(s) between the bumps "
+          "of the noise were missed (closure {:.1e}); smooth the profile",
+          b.orbit.missed_jumps, b.orbit.closure_error);
+      ++marked;
+    }
+  res.warnings.push_back(fmt::format(
+      "a measured profile (noise sigma {:.2f} um wheel, {:.2f} um rail) is interpolated without "
+      "smoothing: its noise makes tiny contact jumps and noise-driven curvature{}; leave "
+      "--smoothing out for the default smoothing (the discrepancy principle)",
+      res.wheel_noise.sigma_mm * 1e3, res.rail_noise.sigma_mm * 1e3,
+      marked ? fmt::format(" ({} orbit(s) missed some of the jumps and are marked not ok)", marked)
+             : ""));
+}
+
+// --poses: the full contact state of each pose.
+template <class Report>
+void compute_poses(Result& res, const std::vector<std::pair<double, double>>& poses,
+                   const Report& report) {
+  const ContactFunctions cf =
+      res.track ? ContactFunctions(*res.track, res.contact,
+                                   contact_options(res.wheel_noise, res.rail_noise))
+                : ContactFunctions(res.geometry);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    report("poses", i, poses.size());
+    PoseResult pose;
+    pose.lateral = poses[i].first;
+    pose.yaw = poses[i].second;
+    pose.point = cf.at_pose(pose.lateral, pose.yaw, 1e-4, &pose.jumps);
+    res.poses.push_back(std::move(pose));
+  }
+  report("poses", poses.size(), poses.size());
+}
+
+// The conicity: of the rigid wheelset's dr (local profiles), or waited for the EN 15302 dr and
+// the smoothing check.
+void finish_conicity(Result& res, NominalStages& stages) {
+  if (res.local) {
+    // The conicity is a yaw-0 property: from a yaw-0 table when the table is yawed.
+    res.conicity = conicity_table(
+        rigid_delta_r(res.yaw.at_zero == 0.0 && res.yaw.per_metre == 0.0
+                          ? res.functions
+                          : ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep)));
+    return;
+  }
+  res.en15302 = stages.en15302.get();
+  res.conicity = conicity_table(delta_r_function(res.en15302));
+  if (stages.smoothing.valid()) {
+    std::optional<SmoothingLevel> other = stages.smoothing.get();
+    if (other)
+      res.smoothing = SmoothingCheck{
+          smoothing_level(res.contact, res.wheel_noise.smoothing_mm, res.conicity[2].nonlinear),
+          *other};
+    else
+      res.warnings.push_back(fmt::format(
+          "the smoothing check at {:g} mm failed: the digits' sensitivity to smoothing is "
+          "unknown",
+          stages.other_smoothing));
+  }
+}
+
+// The exact 3D conicity from the orbit of the same lateral amplitude.
+void set_exact_conicity(Result& res) {
+  for (auto& c : res.conicity)
+    for (const auto& b : res.backbone)
+      if (b.kind == AmplitudeKind::kLateral && std::abs(b.amplitude - c.amplitude) < 1e-12 &&
+          b.orbit.ok)
+        c.exact_3d = b.orbit.equivalent_conicity;
+}
+
+// The warnings of the nominal run: missed jumps, a tiny Taylor range, a short table.
+void add_result_warnings(Result& res) {
+  for (const auto& b : res.backbone)
+    if (b.orbit.ok && b.orbit.missed_jumps > 0)
+      res.warnings.push_back(fmt::format(
+          "the orbit at {} {} crossed {} contact jump(s) that the events missed (found after the "
+          "fact by a rescan); its closure error is {:.1e}: trust its digits accordingly",
+          b.kind == AmplitudeKind::kLateral ? "lateral amplitude" : "yaw amplitude",
+          b.kind == AmplitudeKind::kLateral ? fmt::format("{:g} mm", b.amplitude * 1e3)
+                                            : fmt::format("{:g} rad", b.amplitude),
+          b.orbit.missed_jumps, b.orbit.closure_error));
+  if (res.validity.warning)
+    res.warnings.push_back(fmt::format(
+        "the cubic Taylor model holds only up to a lateral amplitude of {:.3f} mm: kappa and "
+        "beta describe a tiny range",
+        res.validity.lateral * 1e3));
+  if (!res.functions.stopped.empty())
+    res.warnings.push_back("the contact-function table ends early: " + res.functions.stopped);
+}
+
 }  // namespace
 
 TrackSetup track_setup(const Options& o) {
@@ -238,102 +461,25 @@ Result compute(const Options& o,
   // Independent stages run in parallel (std::async): the contact functions, the EN 15302 Δr
   // with the smoothing check, and (on this thread) Taylor and the CVODE orbits. Progress is
   // reported from this thread only.
-  std::future<ContactFunctionTable> functions;
   res.yaw = YawLaw{o.yaw_mrad * 1e-3, o.yaw_per_mm_mrad};  // mrad/mm = rad/m
   res.pose_gap = o.pose_gap_mm * 1e-3;
   const std::vector<std::pair<double, double>> poses =
       o.poses_file.empty() ? std::vector<std::pair<double, double>>{} : read_poses(o.poses_file);
-  std::future<DeltaRTable> en15302;
-  std::future<std::vector<ReplicaNumbers>> replicas;
-  Clock::time_point replicas_started;
-  std::future<std::optional<SmoothingLevel>> smoothing;
-  double other_smoothing = 0.0;
+  NominalStages stages;
   if (o.is_local()) {
-    res.local = true;
-    res.local_spec = parse_local_specification(o.local);  // validated by the CLI already
-    res.geometry = local_geometry(res.local_spec);
-    res.contact = local_contact(res.geometry);
-    functions = std::async(std::launch::async, [&res] {
-      return ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep, res.yaw);
-    });
-    res.conicity_source = "rigid rolling wheelset dr (local profiles: no EN 15302 set-up)";
+    start_local_stages(o, res, stages);
   } else {
-    // CSV, SIMPACK, MiniProf, ... normalised to the project's conventions.
-    auto read = [&](const std::string& file, ProfileKind kind) {
-      ProfileFormatOptions options;
-      options.kind = kind;
-      ProfileReadReport r = read_profile_any(file, options);
-      if (o.verbose)
-        for (const auto& note : r.notes) std::cerr << file << ": " << note << '\n';
-      return std::move(r.points);
-    };
-    res.wheel_points = read(o.wheel_file, ProfileKind::kWheel);
-    res.rail_points = read(o.rail_file, ProfileKind::kRail);
-    // A rail head that is already inclined, inclined again (or mirrored): say so.
-    const std::string tilt =
-        check_rail_inclination(res.rail_points, track_setup(o).rail_inclination);
-    if (!tilt.empty()) res.warnings.push_back(tilt);
-    report("placing the profiles, centred contact", 0, 1);
-    res.wheel_noise = profile_noise(res.wheel_points, o);
-    res.rail_noise = profile_noise(res.rail_points, o);
-    std::vector<std::string> smoothing_notes;
-    res.wheel_smoothed =
-        smoothed_points(res.wheel_points, res.wheel_noise.smoothing_mm, &smoothing_notes);
-    res.rail_smoothed =
-        smoothed_points(res.rail_points, res.rail_noise.smoothing_mm, &smoothing_notes);
-    res.track.emplace(ProfileCurve::from_points(res.wheel_smoothed),
-                      ProfileCurve::from_points(res.rail_smoothed), track_setup(o));
-    if (o.verbose)
-      for (const auto& n : smoothing_notes) std::cerr << n << '\n';
-    res.contact = find_centred_contact(*res.track);
-    res.geometry = symmetric_geometry(res.contact);
-    res.warnings.insert(res.warnings.end(), res.contact.warnings.begin(),
-                        res.contact.warnings.end());
+    prepare_measured_pair(o, res, report);
     if (o.is_asymmetric()) {
-      compute_asymmetric(o, res, read);
+      compute_asymmetric(o, res, [&o](const std::string& file, ProfileKind kind) {
+        return read_measured_profile(o, file, kind);
+      });
       replica_count(o, res);  // none: says so if they were asked for
       timed("asymmetric pair: centred contacts, EN 15302 dr");
       return res;
     }
     timed("reading, placing, centred contact");
-    // The replicas of --uncertainty run on all cores beside the nominal stages: they need only
-    // the smoothed points, the noise and the yaw law, which are known from here on.
-    if (const int n = replica_count(o, res); n > 0) {
-      replicas_started = Clock::now();
-      Options replica_options = o;
-      replica_options.uncertainty = n;
-      replicas = std::async(std::launch::async, [&res, replica_options] {
-        return run_replicas(replica_options, res, {});
-      });
-    }
-    functions = std::async(std::launch::async, [&res] {
-      return ContactFunctions(*res.track, res.contact,
-                              contact_options(res.wheel_noise, res.rail_noise))
-          .table(kTableHalfWidth, kTableStep, res.yaw);
-    });
-    en15302 = std::async(std::launch::async, [&res] {
-      return independent_wheels_delta_r(*res.track, *res.track, kTableHalfWidth, 1e-4);
-    });
-    res.conicity_source = "EN 15302 dr (independent wheels, no roll)";
-    // The effect of smoothing: the same quantities at a second smoothing level.
-    // Automatic smoothing: twice each profile's wavelength (the level reported is the wheel's).
-    const double used = res.wheel_noise.smoothing_mm;
-    const bool automatic = o.smoothing_check_mm < 0 && o.smoothing_mm < 0 &&
-                           (res.wheel_noise.smoothing_mm > 0 || res.rail_noise.smoothing_mm > 0);
-    other_smoothing =
-        o.smoothing_check_mm >= 0 ? o.smoothing_check_mm : (used > 0 ? 2 * used : 1.0);
-    const double other_rail = automatic ? 2 * res.rail_noise.smoothing_mm : other_smoothing;
-    if (other_smoothing > 0 && (other_smoothing != used || automatic))
-      smoothing =
-          std::async(std::launch::async,
-                     [&res, &o, other_smoothing, other_rail]() -> std::optional<SmoothingLevel> {
-                       try {
-                         const Track t2 = place(res, o, other_smoothing, other_rail);
-                         return smoothing_level(t2, find_centred_contact(t2), other_smoothing);
-                       } catch (const InputError&) {
-                         return std::nullopt;
-                       }
-                     });
+    start_measured_stages(o, res, stages);
   }
   res.linear =
       linear_kinematics(res.contact.rolling_radius, res.contact.semi_gauge, res.contact.conicity,
@@ -341,115 +487,21 @@ Result compute(const Options& o,
   res.taylor = taylor_coefficients(res.geometry, 3);
   res.validity = validity_radius(res.geometry, res.taylor);
   timed("linear, Taylor, validity radius");
-
-  // The nonlinear oscillation (CVODE), one orbit per amplitude.
-  IntegratorOptions io;
-  io.relative_tolerance = o.rtol;
-  io.record_trajectory = !o.out_dir.empty();
-  io.global = global_check(res.wheel_noise, res.rail_noise);  // default for generated profiles
-  KinematicIntegrator integrator(res.geometry, io);
-  std::vector<std::pair<AmplitudeKind, double>> amplitudes;
-  for (const double a : o.amplitudes_mm) amplitudes.emplace_back(AmplitudeKind::kLateral, a * 1e-3);
-  for (const double a : o.yaw_amplitudes_rad) amplitudes.emplace_back(AmplitudeKind::kYaw, a);
-  for (std::size_t i = 0; i < amplitudes.size(); ++i) {
-    report("nonlinear orbits (CVODE)", i, amplitudes.size());
-    const auto [kind, a] = amplitudes[i];
-    res.backbone.push_back({kind, a, integrator.orbit(a, kind)});
-  }
-  report("nonlinear orbits (CVODE)", amplitudes.size(), amplitudes.size());
+  compute_backbone(o, res, report);
   timed("nonlinear orbits (CVODE)");
-  // A measured profile interpolated without smoothing: the noise makes many tiny contact jumps
-  // between its bumps; an orbit whose events missed some of them has a closure that cannot be
-  // trusted. Such orbits are marked not ok, and the smoothing suggested.
-  const bool rough =
-      !res.local && ((res.wheel_noise.measured && res.wheel_noise.smoothing_mm <= 0) ||
-                     (res.rail_noise.measured && res.rail_noise.smoothing_mm <= 0));
-  if (rough) {
-    int marked = 0;
-    for (auto& b : res.backbone)
-      if (b.orbit.ok && b.orbit.missed_jumps > 0) {
-        b.orbit.ok = false;
-        b.orbit.message = fmt::format(
-            "the profile is too rough for exact kinematics: {} contact jump(s) between the bumps "
-            "of the noise were missed (closure {:.1e}); smooth the profile",
-            b.orbit.missed_jumps, b.orbit.closure_error);
-        ++marked;
-      }
-    res.warnings.push_back(fmt::format(
-        "a measured profile (noise sigma {:.2f} um wheel, {:.2f} um rail) is interpolated without "
-        "smoothing: its noise makes tiny contact jumps and noise-driven curvature{}; leave "
-        "--smoothing out for the default smoothing (the discrepancy principle)",
-        res.wheel_noise.sigma_mm * 1e3, res.rail_noise.sigma_mm * 1e3,
-        marked
-            ? fmt::format(" ({} orbit(s) missed some of the jumps and are marked not ok)", marked)
-            : ""));
-  }
-  res.functions = functions.get();
+  mark_rough_orbits(res);
+  res.functions = stages.functions.get();
   if (!poses.empty()) {
-    const ContactFunctions cf =
-        res.track ? ContactFunctions(*res.track, res.contact,
-                                     contact_options(res.wheel_noise, res.rail_noise))
-                  : ContactFunctions(res.geometry);
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      report("poses", i, poses.size());
-      PoseResult pose;
-      pose.lateral = poses[i].first;
-      pose.yaw = poses[i].second;
-      pose.point = cf.at_pose(pose.lateral, pose.yaw, 1e-4, &pose.jumps);
-      res.poses.push_back(std::move(pose));
-    }
-    report("poses", poses.size(), poses.size());
+    compute_poses(res, poses, report);
     timed("poses");
   }
-  if (res.local) {
-    // The conicity is a yaw-0 property: from a yaw-0 table when the table is yawed.
-    res.conicity = conicity_table(
-        rigid_delta_r(res.yaw.at_zero == 0.0 && res.yaw.per_metre == 0.0
-                          ? res.functions
-                          : ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep)));
-  } else {
-    res.en15302 = en15302.get();
-    res.conicity = conicity_table(delta_r_function(res.en15302));
-    if (smoothing.valid()) {
-      std::optional<SmoothingLevel> other = smoothing.get();
-      if (other)
-        res.smoothing = SmoothingCheck{
-            smoothing_level(res.contact, res.wheel_noise.smoothing_mm, res.conicity[2].nonlinear),
-            *other};
-      else
-        res.warnings.push_back(fmt::format(
-            "the smoothing check at {:g} mm failed: the digits' sensitivity to smoothing is "
-            "unknown",
-            other_smoothing));
-    }
-  }
+  finish_conicity(res, stages);
   timed("waiting for contact functions, EN 15302 dr, smoothing check");
-  for (auto& c :
-       res.conicity)  // the exact 3D conicity from the orbit of the same lateral amplitude
-    for (const auto& b : res.backbone)
-      if (b.kind == AmplitudeKind::kLateral && std::abs(b.amplitude - c.amplitude) < 1e-12 &&
-          b.orbit.ok)
-        c.exact_3d = b.orbit.equivalent_conicity;
-
-  for (const auto& b : res.backbone)
-    if (b.orbit.ok && b.orbit.missed_jumps > 0)
-      res.warnings.push_back(fmt::format(
-          "the orbit at {} {} crossed {} contact jump(s) that the events missed (found after the "
-          "fact by a rescan); its closure error is {:.1e}: trust its digits accordingly",
-          b.kind == AmplitudeKind::kLateral ? "lateral amplitude" : "yaw amplitude",
-          b.kind == AmplitudeKind::kLateral ? fmt::format("{:g} mm", b.amplitude * 1e3)
-                                            : fmt::format("{:g} rad", b.amplitude),
-          b.orbit.missed_jumps, b.orbit.closure_error));
-  if (res.validity.warning)
-    res.warnings.push_back(fmt::format(
-        "the cubic Taylor model holds only up to a lateral amplitude of {:.3f} mm: kappa and "
-        "beta describe a tiny range",
-        res.validity.lateral * 1e3));
-  if (!res.functions.stopped.empty())
-    res.warnings.push_back("the contact-function table ends early: " + res.functions.stopped);
+  set_exact_conicity(res);
+  add_result_warnings(res);
   if (res.local) replica_count(o, res);  // none: says so if they were asked for
   report("uncertainty (replicas)", 0, 1);
-  finish_uncertainty(o, res, replicas, replicas_started);
+  finish_uncertainty(o, res, stages.replicas, stages.replicas_started);
   timed("waiting for the replicas of --uncertainty");
   return res;
 }
