@@ -607,7 +607,8 @@ TEST(Cli, PerturbedProfilesAreMeasuredAndSmoothedByDefault) {
                 .exit_code,
             0);
   const std::string pair = "--profile " + wheel + " --rail " + rail;
-  const auto j = run_json(pair + " --amplitudes 3");
+  // 4 replicas of --uncertainty (16 by default): the JSON keys of the spreads (uncertainty.hpp).
+  const auto j = run_json(pair + " --amplitudes 3 --uncertainty 4");
   ASSERT_FALSE(j.is_null());
   for (const char* side : {"wheel", "rail"}) {
     const auto& p = j["profiles"][side];
@@ -615,8 +616,29 @@ TEST(Cli, PerturbedProfilesAreMeasuredAndSmoothedByDefault) {
     EXPECT_NEAR(p["noise_sigma_mm"].get<double>() / 5e-3, 1.0, 0.15) << side;
     EXPECT_EQ(p["smoothing_rule"].get<std::string>(), "discrepancy principle") << side;
     EXPECT_GT(p["smoothing_mm"].get<double>(), 1.0) << side;
+    EXPECT_EQ(j["uncertainty"]["noise_sigma_mm"][side].get<double>(),
+              p["noise_sigma_mm"].get<double>())
+        << side;
   }
-  const auto off = run_json(pair + " --amplitudes 3 --smoothing 0");
+  const auto& u = j["uncertainty"];
+  ASSERT_TRUE(u.is_object()) << j["warnings"];
+  EXPECT_EQ(u["replicas"].get<int>(), 4);
+  for (const char* key : {"r_m", "d_m", "h", "c2w", "c2r", "alpha"}) {
+    const auto& s = u["nominal"][key];
+    ASSERT_TRUE(s.is_object()) << key;
+    EXPECT_LE(s["p05"].get<double>(), s["p50"].get<double>()) << key;
+    EXPECT_LE(s["p50"].get<double>(), s["p95"].get<double>()) << key;
+  }
+  ASSERT_EQ(u["conicity"].size(), j["conicity"].size());
+  EXPECT_EQ(u["conicity"][2]["amplitude_mm"].get<double>(), 3.0);
+  EXPECT_EQ(u["conicity"][2]["en15302_nonlinear"]["count"].get<int>(), 4);
+  ASSERT_EQ(u["backbone"].size(), 1u);
+  EXPECT_EQ(u["backbone"][0]["lateral_amplitude_mm"].get<double>(), 3.0);
+  const CliRun text = run_cli(pair + " --amplitudes 3 --uncertainty 4");
+  EXPECT_NE(text.out.find("Uncertainty from the measurement noise (4 replicas"), std::string::npos);
+  EXPECT_NE(text.out.find(" … "), std::string::npos) << text.out;
+  // Unsmoothed: the rough-profile warning (no replicas: they are not what this checks).
+  const auto off = run_json(pair + " --amplitudes 3 --smoothing 0 --uncertainty 0");
   ASSERT_FALSE(off.is_null());
   bool warned = false;
   for (const auto& w : off["warnings"])
