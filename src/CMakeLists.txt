@@ -15,7 +15,8 @@ target_link_libraries(wheelset_plplot INTERFACE ${PLPLOT_LIBRARY} ZLIB::ZLIB)
 # plot_layout.cpp, the PNG encoder in png.cpp). The executable in apps/ only calls run_cli().
 add_library(wheelset_cli STATIC cli.cpp analysis.cpp local_profiles.cpp report.cpp
                                 output_folder.cpp result_folder.cpp plots.cpp plot_layout.cpp
-                                png.cpp perturb.cpp uncertainty.cpp design_conicity.cpp tsi.cpp conicity_map.cpp)
+                                png.cpp perturb.cpp uncertainty.cpp design_conicity.cpp tsi.cpp conicity_map.cpp
+                                batch.cpp batch_manifest.cpp batch_summary.cpp)
 target_include_directories(wheelset_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wheelset_cli PRIVATE WHEELSET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wheelset_cli PUBLIC wheelset::kin
@@ -28,5 +29,5 @@ if(WHEELSET_UNITY)
   set_target_properties(wheelset_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
   set_source_files_properties(analysis.cpp output_folder.cpp local_profiles.cpp uncertainty.cpp
                               design_conicity.cpp tsi.cpp conicity_map.cpp PROPERTIES UNITY_GROUP compute)
-  set_source_files_properties(cli.cpp report.cpp perturb.cpp PROPERTIES UNITY_GROUP report)
+  set_source_files_properties(cli.cpp report.cpp perturb.cpp batch.cpp PROPERTIES UNITY_GROUP report)
 endif()

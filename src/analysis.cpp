@@ -149,6 +149,12 @@ struct NominalStages {
   double other_smoothing = 0.0;
 };
 
+// How the independent stages run: on their own threads, or (a batch pair) deferred to the
+// thread that waits for them.
+std::launch stage_policy(const Options& o) {
+  return o.parallel_stages ? std::launch::async : std::launch::deferred;
+}
+
 // Reading a profile file: CSV, SIMPACK, MiniProf, ... normalised to the project's conventions.
 ProfilePoints read_measured_profile(const Options& o, const std::string& file, ProfileKind kind) {
   ProfileFormatOptions options;
@@ -165,7 +171,7 @@ void start_local_stages(const Options& o, Result& res, NominalStages& stages) {
   res.local_spec = parse_local_specification(o.local);  // validated by the CLI already
   res.geometry = local_geometry(res.local_spec);
   res.contact = local_contact(res.geometry);
-  stages.functions = std::async(std::launch::async, [&res] {
+  stages.functions = std::async(stage_policy(o), [&res] {
     return ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep, res.yaw);
   });
   res.conicity_source = "rigid rolling wheelset dr (local profiles: no EN 15302 set-up)";
@@ -209,15 +215,18 @@ void start_measured_stages(const Options& o, Result& res, NominalStages& stages)
       return run_replicas(replica_options, res, {});
     });
   }
-  stages.functions = std::async(std::launch::async, [&res] {
-    return ContactFunctions(*res.track, res.contact,
-                            contact_options(res.wheel_noise, res.rail_noise))
-        .table(kTableHalfWidth, kTableStep, res.yaw);
-  });
-  stages.en15302 = std::async(std::launch::async, [&res] {
-    return independent_wheels_delta_r(*res.track, *res.track, kTableHalfWidth, 1e-4);
-  });
-  res.conicity_source = "EN 15302 dr (independent wheels, no roll)";
+  if (o.exact_3d)
+    stages.functions = std::async(stage_policy(o), [&res] {
+      return ContactFunctions(*res.track, res.contact,
+                              contact_options(res.wheel_noise, res.rail_noise))
+          .table(kTableHalfWidth, kTableStep, res.yaw);
+    });
+  if (o.en15302)
+    stages.en15302 = std::async(stage_policy(o), [&res] {
+      return independent_wheels_delta_r(*res.track, *res.track, kTableHalfWidth, 1e-4);
+    });
+  res.conicity_source =
+      o.en15302 ? "EN 15302 dr (independent wheels, no roll)" : "exact 3D orbits only";
   // The effect of smoothing: the same quantities at a second smoothing level.
   // Automatic smoothing: twice each profile's wavelength (the level reported is the wheel's).
   const double used = res.wheel_noise.smoothing_mm;
@@ -229,7 +238,7 @@ void start_measured_stages(const Options& o, Result& res, NominalStages& stages)
   const double other_rail = automatic ? 2 * res.rail_noise.smoothing_mm : other_smoothing;
   if (other_smoothing > 0 && (other_smoothing != used || automatic))
     stages.smoothing =
-        std::async(std::launch::async,
+        std::async(stage_policy(o),
                    [&res, &o, other_smoothing, other_rail]() -> std::optional<SmoothingLevel> {
                      try {
                        const Track t2 = place(res, o, other_smoothing, other_rail);
@@ -316,8 +325,17 @@ void finish_conicity(Result& res, NominalStages& stages) {
                           : ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep)));
     return;
   }
-  res.en15302 = stages.en15302.get();
-  res.conicity = conicity_table(delta_r_function(res.en15302));
+  if (stages.en15302.valid()) {
+    res.en15302 = stages.en15302.get();
+    res.conicity = conicity_table(delta_r_function(res.en15302));
+  } else {  // exact 3D only: the amplitudes, their EN 15302 values not computed (NaN)
+    for (const double a : kConicityAmplitudes) {
+      ConicityPoint c;
+      c.amplitude = a;
+      c.nonlinear = c.regression = c.harmonic = std::numeric_limits<double>::quiet_NaN();
+      res.conicity.push_back(c);
+    }
+  }
   if (stages.smoothing.valid()) {
     std::optional<SmoothingLevel> other = stages.smoothing.get();
     if (other)
@@ -489,13 +507,20 @@ Result compute(const Options& o,
   res.linear =
       linear_kinematics(res.contact.rolling_radius, res.contact.semi_gauge, res.contact.conicity,
                         res.contact.wheel_c[2], res.contact.rail_c[2]);
-  res.taylor = taylor_coefficients(res.geometry, 3);
-  res.validity = validity_radius(res.geometry, res.taylor);
-  timed("linear, Taylor, validity radius");
-  compute_backbone(o, res, report);
-  timed("nonlinear orbits (CVODE)");
-  mark_rough_orbits(res);
-  res.functions = stages.functions.get();
+  if (o.exact_3d && o.taylor) {
+    res.taylor = taylor_coefficients(res.geometry, 3);
+    res.validity = validity_radius(res.geometry, res.taylor);
+    timed("linear, Taylor, validity radius");
+  }
+  if (o.exact_3d) {
+    compute_backbone(o, res, report);
+    timed("nonlinear orbits (CVODE)");
+    mark_rough_orbits(res);
+  }
+  if (stages.functions.valid()) {
+    res.functions = stages.functions.get();
+    timed("contact functions");
+  }
   if (!poses.empty()) {
     compute_poses(res, poses, report);
     timed("poses");

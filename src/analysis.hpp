@@ -52,6 +52,13 @@ struct Options {
   bool quiet = false, verbose = false, no_plots = false;
   bool force_replace = false;  // --force-replace: move a foreign --out folder aside, delete nothing
   bool progress = false;       // progress lines on stderr (set when stderr is a terminal)
+  // What a batch row (batch.hpp) leaves out: the exact 3D part (contact functions, Taylor,
+  // orbits), the Taylor coefficients alone, and the stages' own threads (a batch runs its pairs
+  // on threads; the stages then run one after the other on the pair's thread).
+  bool exact_3d = true;
+  bool en15302 = true;  // the EN 15302 Δr and its conicity (a batch's --analyses exact3d: off)
+  bool taylor = true;
+  bool parallel_stages = true;
 
   bool is_local() const { return !local.empty(); }
   bool is_asymmetric() const {

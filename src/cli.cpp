@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "analysis.hpp"
+#include "batch.hpp"
 #include "conicity_map.hpp"
 #include "output_folder.hpp"
 #include "perturb.hpp"
@@ -312,6 +313,8 @@ int run_cli(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "perturb") return run_perturb(argc - 1, argv + 1);
   if (argc > 1 && std::string(argv[1]) == "tsi") return run_tsi(argc - 1, argv + 1);
   if (argc > 1 && std::string(argv[1]) == "map") return run_map(argc - 1, argv + 1);
+  if (argc > 1 && std::string(argv[1]) == "batch") return run_batch_command(argc - 1, argv + 1);
+  if (argc > 1 && std::string(argv[1]) == "merge") return run_merge_command(argc - 1, argv + 1);
   Options o;
   CLI::App app{kDescription, "wheelset-kin"};
   const OptionHandles handles = define_options(app, o);

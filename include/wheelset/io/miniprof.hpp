@@ -146,6 +146,10 @@ inline ProfileReadReport parse_miniprof_profile(std::string_view text, const std
   const std::string ext = detail::formats::lower_ext(path);
   if (options.kind) {
     kind = *options.kind;
+    if (ext == ".whl" || ext == ".ban")
+      detail::formats::check_declared_kind(kind,
+                                           ext == ".whl" ? ProfileKind::kWheel : ProfileKind::kRail,
+                                           "extension " + ext, file, 0);
     notes.push_back("kind given by the caller");
   } else if (ext == ".whl") {
     kind = ProfileKind::kWheel;

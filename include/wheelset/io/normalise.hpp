@@ -408,6 +408,23 @@ inline void check_conventions(const ProfileReadReport& r, std::vector<std::strin
                            "positive toward the field side, the flange at negative s; negate the "
                            "first column (s -> -s)");
   } else {
+    // A wheel given as the rail: its flange stands far above the other points at one end, where
+    // a rail head's highest point is its crown, inside the profile and a few mm above the rest.
+    const auto top = std::max_element(p.vertical.begin(), p.vertical.end());
+    const auto i_top = static_cast<std::size_t>(top - p.vertical.begin());
+    std::vector<double> zs = p.vertical;
+    std::nth_element(zs.begin(), zs.begin() + static_cast<std::ptrdiff_t>(n / 2), zs.end());
+    const double span = p.lateral.back() - p.lateral.front();
+    const double from_end =
+        std::min(p.lateral[i_top] - p.lateral.front(), p.lateral.back() - p.lateral[i_top]);
+    if (*top - zs[n / 2] > 0.015 && from_end < 0.25 * span)
+      throw InputError(p.source, p.lines.empty() ? 0 : p.lines[i_top],
+                       "the rail profile looks like a wheel: its highest point (y = " +
+                           detail::format_mm(p.lateral[i_top]) + " mm) lies " +
+                           detail::format_mm(*top - zs[n / 2]) +
+                           " mm above the median of the points, near the end of the profile, as "
+                           "a flange would; a rail head's highest point is its crown: check that "
+                           "the wheel and rail files are not swapped");
     const std::size_t lo = 0, hi = n - 1;
     if (p.vertical[hi] < p.vertical[lo] - 0.003)
       notes.push_back("warning: the rail reaches deeper at +y (" +

@@ -213,6 +213,15 @@ inline Contents parse_contents(std::string_view text, const std::string& file) {
 inline ProfileKind resolve_kind(const Contents& c, const ProfileFormatOptions& options,
                                 const std::string& file, std::vector<std::string>& notes) {
   if (options.kind) {
+    const std::string ext = formats::lower_ext(std::filesystem::path(file));
+    if (c.kind)
+      formats::check_declared_kind(*options.kind, *c.kind,
+                                   *c.kind == ProfileKind::kWheel ? "type = 1" : "type = 0", file,
+                                   c.type_line);
+    else if (ext == ".prw" || ext == ".prr")
+      formats::check_declared_kind(*options.kind,
+                                   ext == ".prw" ? ProfileKind::kWheel : ProfileKind::kRail,
+                                   "extension " + ext, file, 0);
     notes.push_back("kind given by the caller");
     return *options.kind;
   }

@@ -135,6 +135,9 @@ inline ProfileReadReport parse_vampire_profile(std::string_view text, const std:
                      "another format, give it (ProfileFormatOptions::format)");
   if (!title.empty()) notes.insert(notes.begin(), "title: " + title);
   if (options.kind) {
+    detail::formats::check_declared_kind(
+        *options.kind, *kind, *kind == ProfileKind::kWheel ? "WHEELPROFILE" : "RAILPROFILE", source,
+        header_line);
     kind = options.kind;
     notes.push_back("kind given by the caller");
   } else {

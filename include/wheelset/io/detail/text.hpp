@@ -137,15 +137,33 @@ inline bool is_number(std::string_view s) {
   return parse_number(s, v) == NumberStatus::kOk;
 }
 
+// The caller's kind against the one the file declares (its extension or header): a rail file
+// given as the wheel (or the reverse) is an error that says so, not a profile read upside down.
+inline void check_declared_kind(ProfileKind given, ProfileKind declared, std::string_view how,
+                                const std::string& file, int line) {
+  if (given == declared) return;
+  const bool as_wheel = given == ProfileKind::kWheel;
+  throw InputError(file, line,
+                   std::string("the file is a ") + (as_wheel ? "rail" : "wheel") + " profile (" +
+                       std::string(how) + ") but was given as the " +
+                       (as_wheel ? "wheel" : "rail") +
+                       ": swap the wheel and rail files (--profile/--rail, or the manifest's "
+                       "wheel and rail columns)");
+}
+
 // Kind from the caller, else from the extension (`wheel_ext`, `rail_ext`), else an error.
 inline ProfileKind kind_from(const ProfileFormatOptions& options, const std::filesystem::path& path,
                              std::string_view wheel_ext, std::string_view rail_ext,
                              std::vector<std::string>& notes, const std::string& file) {
+  const std::string ext = lower_ext(path);
   if (options.kind) {
+    if (ext == wheel_ext || ext == rail_ext)
+      check_declared_kind(*options.kind,
+                          ext == wheel_ext ? ProfileKind::kWheel : ProfileKind::kRail,
+                          "extension " + ext, file, 0);
     notes.push_back("kind given by the caller");
     return *options.kind;
   }
-  const std::string ext = lower_ext(path);
   if (ext == wheel_ext) {
     notes.push_back("wheel (extension " + ext + ")");
     return ProfileKind::kWheel;
