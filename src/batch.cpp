@@ -275,12 +275,6 @@ std::size_t count_failed(const std::vector<nlohmann::json>& rows) {
 
 }  // namespace
 
-ConicityLimits in_service_limits() {
-  const double inf = std::numeric_limits<double>::infinity();
-  return {{{60, std::nullopt}, {120, 0.40}, {160, 0.35}, {230, 0.30}, {inf, 0.25}},
-          "in-service practice: 0.40 (60-120 km/h), 0.35 (120-160), 0.30 (160-230), 0.25 above"};
-}
-
 std::string batch_settings_text(const BatchOptions& o) {
   return fmt::format("analyses={} smoothing={:.17g} rtol={:.17g} amplitudes_mm=1..6 version={}",
                      !o.exact_3d ? "en15302"
@@ -424,6 +418,7 @@ BatchOutcome run_batch(const BatchOptions& o, bool show_progress) {
         if (row.value("status", "") != "ok") ++failed;
         rows.push_back(std::move(row));
         bar.update(rows.size(), failed);
+        crash_point("batch-row");  // tests: an interruption after the first streamed row
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mutex);
         if (!output_failure) output_failure = std::current_exception();
@@ -586,6 +581,12 @@ int run_merge_command(int argc, char** argv) {
             "{}: a shard of another batch (other pairs or settings) than {}: merge only the "
             "shards of one batch",
             input, inputs.front()));
+      const std::string shard = info.value("shard", ""), first_shard = first.value("shard", "");
+      if (shard.substr(shard.find('/') + 1) != first_shard.substr(first_shard.find('/') + 1))
+        throw InputError(fmt::format(
+            "{}: shard {} of a batch split into {} parts, but {} is shard {}: merge the shards "
+            "of one split",
+            input, shard, shard.substr(shard.find('/') + 1), inputs.front(), first_shard));
       if (!shards.insert(info.value("shard", "")).second)
         throw InputError(
             fmt::format("{}: shard {} is given twice", input, info.value("shard", "")));

@@ -38,11 +38,6 @@ struct BatchOptions {
   std::string limits_file;  // a speed-band limit table replacing the in-service defaults
 };
 
-// The in-service speed-band limits of the moving mean of tan γe along a line (infrastructure
-// practice for track in service, as issue 17 gives them): none up to 60 km/h, 0.40 to 120,
-// 0.35 to 160, 0.30 to 230, 0.25 above.
-ConicityLimits in_service_limits();
-
 // The settings that make two batches the same computation (the row content depends on them):
 // part of the source hash, so --resume refuses a folder of other settings.
 std::string batch_settings_text(const BatchOptions& options);

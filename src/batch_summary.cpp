@@ -217,6 +217,12 @@ void figure_matrix(const fs::path& dir, const CrossGrid& grid, const std::vector
 
 }  // namespace
 
+ConicityLimits in_service_limits() {
+  const double inf = std::numeric_limits<double>::infinity();
+  return {{{60, std::nullopt}, {120, 0.40}, {160, 0.35}, {230, 0.30}, {inf, 0.25}},
+          "in-service practice: 0.40 (60-120 km/h), 0.35 (120-160), 0.30 (160-230), 0.25 above"};
+}
+
 std::optional<double> row_conicity_3mm(const nlohmann::json& row) {
   if (row.value("status", "") != "ok") return std::nullopt;
   for (const char* key : {"en15302_nonlinear", "exact_3d"})

@@ -21,6 +21,11 @@ inline constexpr const char* kBatchSchema = "wheelset-kin-batch/1";
 // The amplitudes of a row's conicity table [mm].
 inline const std::vector<double> kBatchAmplitudesMm = {1, 2, 3, 4, 5, 6};
 
+// The in-service speed-band limits of the moving mean of tan γe along a line (infrastructure
+// practice for track in service, as issue 17 gives them): none up to 60 km/h, 0.40 to 120,
+// 0.35 to 160, 0.30 to 230, 0.25 above.
+ConicityLimits in_service_limits();
+
 // tan γe at 3 mm of a row: the EN 15302 nonlinear value, else the exact 3D one (exact3d only);
 // nothing for an error row or a missing value.
 std::optional<double> row_conicity_3mm(const nlohmann::json& row);

@@ -113,7 +113,8 @@ ReplaceOutcome replace_atomically(const std::filesystem::path& partial,
 // ends at once with _exit(99), as if killed there. Stages, in order: "written" (files written,
 // no manifest yet), "manifest" (partial complete), "aside" (two-rename fallback only: the old
 // result moved aside), "swapped" (new result in place, old not yet removed), "removing" (the
-// first file of the old result removed). Used by tests/cli/test_output_folder.cpp only.
+// first file of the old result removed); "batch-row" (batch.cpp: the first row of a batch
+// streamed). Used by tests/cli/test_output_folder.cpp and test_batch.cpp only.
 void crash_point(std::string_view stage);
 
 }  // namespace wheelset::cli

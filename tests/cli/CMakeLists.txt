@@ -42,3 +42,15 @@ target_compile_definitions(test_design_conicity PRIVATE
   WHEELSET_SHARED_DIR="${WHEELSET_SHARED_DIR}")
 add_dependencies(test_design_conicity wheelset-kin)
 gtest_discover_tests(test_design_conicity PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+
+# The batch and merge subcommands (batch.hpp, batch_manifest.hpp, batch_summary.hpp): the
+# manifest, shards and line analysis in-process; the rest end to end through the executable.
+add_executable(test_batch test_batch.cpp)
+target_link_libraries(test_batch PRIVATE wheelset_cli wheelset_build_flags GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(test_batch PRIVATE
+  WHEELSET_CLI="$<TARGET_FILE:wheelset-kin>"
+  WHEELSET_PROFILE_DIR="${WHEELSET_PROFILE_DIR}"
+  WHEELSET_SHARED_DIR="${WHEELSET_SHARED_DIR}")
+add_dependencies(test_batch wheelset-kin)
+gtest_discover_tests(test_batch PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
