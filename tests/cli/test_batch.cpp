@@ -453,4 +453,24 @@ TEST(Batch, CrossPairingOfFilePatterns) {
   EXPECT_NE(matrix.find(",0.025000,"), std::string::npos) << matrix;
 }
 
+// --detail: each pair's single-run results.json beside its row, with the same numbers.
+TEST(Batch, DetailWritesEachPairsResults) {
+  const fs::path dir = scratch("detail");
+  write(dir / "pairs.csv",
+        "id,wheel,rail\n"
+        "a/b," +
+            kProfiles + "/S1002.csv," + kProfiles + "/UIC60.csv\n");
+  const auto r = run_cli("batch --manifest " + (dir / "pairs.csv").string() + " --detail " +
+                         "--no-plots -q --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path file = dir / "out/pairs/a_b/results.json";  // '/' is not a folder
+  ASSERT_TRUE(fs::exists(file));
+  const nlohmann::json detail = nlohmann::json::parse(read(file));
+  const nlohmann::json row = rows_of(dir / "out").at(0);
+  EXPECT_EQ(detail["schema"], "wheelset-kin/1");
+  EXPECT_TRUE(detail["taylor"]["alpha"].is_number());
+  for (std::size_t i = 0; i < 6; ++i)
+    EXPECT_EQ(detail["conicity"][i]["en15302_nonlinear"], row["conicity"][i]["en15302_nonlinear"]);
+}
+
 }  // namespace test_batch

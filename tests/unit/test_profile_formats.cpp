@@ -602,6 +602,37 @@ TEST(Plausibility, CsvWheelFlangeOnTheWrongSideOrUpsideDown) {
   }
 }
 
+// A file given as the other kind than it declares (extension or header), or a CSV wheel given
+// as the rail, is an error that says to swap the files.
+TEST(Plausibility, WrongKindIsNamed) {
+  std::vector<std::pair<double, double>> wheel;
+  for (int i = -60; i <= 68; ++i) wheel.push_back({-i * 1.0, wheel_f(-i)});
+  ProfileFormatOptions as_rail;
+  as_rail.kind = ProfileKind::kRail;
+  try {
+    (void)parse_profile_any(csv_of(wheel), "w.csv", as_rail);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    // The flange tip of wheel_f at s = -50 mm: line 112 (s = 60 on line 2, falling by 1 mm).
+    EXPECT_NE(std::string(e.what()).find("w.csv:112: the rail profile looks like a wheel"),
+              std::string::npos)
+        << e.what();
+  }
+  std::string rows;
+  for (int i = -30; i <= 30; ++i) rows += "      " + num(i) + " " + num(-rail_z(i)) + "\n";
+  ProfileFormatOptions as_wheel;
+  as_wheel.kind = ProfileKind::kWheel;
+  try {
+    (void)read_profile_any(write("rail.prr", simpack(0, "", rows)), as_wheel);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(":4: the file is a rail profile (type = 0) but was given "
+                                         "as the wheel: swap the wheel and rail files"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Plausibility, UnitsInMetres) {
   std::string rows;
   for (int i = -30; i <= 30; ++i) rows += num(i * 1e-3) + " " + num(-rail_z(i) * 1e-3) + "\n";
