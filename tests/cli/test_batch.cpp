@@ -453,6 +453,35 @@ TEST(Batch, CrossPairingOfFilePatterns) {
   EXPECT_NE(matrix.find(",0.025000,"), std::string::npos) << matrix;
 }
 
+// An asymmetric pair (wheel_right): EN 15302 only, as the single run with --profile-right.
+TEST(Batch, AsymmetricPairEqualsTheSingleRun) {
+  const fs::path dir = scratch("asymmetric");
+  const std::string wheel = kProfiles + "/S1002.csv", rail = kProfiles + "/UIC60.csv",
+                    right = kProfiles + "/EN15302_WheelA.csv";
+  write(dir / "pairs.csv",
+        "id,wheel,rail,wheel_right\nasym," + wheel + "," + rail + "," + right + "\n");
+  ASSERT_EQ(run_cli("batch --manifest " + (dir / "pairs.csv").string() + " --no-plots -q --out " +
+                    (dir / "out").string())
+                .exit_code,
+            0);
+  const nlohmann::json row = rows_of(dir / "out").at(0);
+  const auto single = run_cli("--profile " + wheel + " --rail " + rail + " --profile-right " +
+                              right + " --format json");
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  const nlohmann::json s = nlohmann::json::parse(single.out);
+  ASSERT_EQ(row["status"], "ok") << row;
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(row["conicity"][i]["en15302_nonlinear"], s["conicity"][i]["en15302_nonlinear"]);
+    EXPECT_TRUE(row["conicity"][i]["exact_3d"].is_null());
+  }
+  EXPECT_EQ(row["jumps_source"], "EN 15302 dr (independent wheels)");
+  std::vector<double> a, b;
+  for (const auto& j : row["jumps"]) a.push_back(j["y_mm"]);
+  for (const auto& j : s["en15302_jumps"])
+    if (std::abs(j["y_mm"].get<double>()) <= 6.0) b.push_back(j["y_mm"]);
+  EXPECT_EQ(a, b);
+}
+
 // --detail: each pair's single-run results.json beside its row, with the same numbers.
 TEST(Batch, DetailWritesEachPairsResults) {
   const fs::path dir = scratch("detail");
