@@ -111,6 +111,11 @@ if(WHEELSET_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# The Python package wheelset_kin (python/, WHEELSET_BUILD_PYTHON): it links the CLI's library.
+if(WHEELSET_BUILD_APPS)
+  add_subdirectory(python)
+endif()
+
 if(WHEELSET_BUILD_FUZZ)
   add_subdirectory(fuzz)  # scripts/fuzz builds and runs them
 endif()

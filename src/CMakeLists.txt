@@ -18,6 +18,8 @@ add_library(wheelset_cli STATIC cli.cpp analysis.cpp local_profiles.cpp report.c
                                 png.cpp perturb.cpp uncertainty.cpp design_conicity.cpp tsi.cpp conicity_map.cpp
                                 batch.cpp batch_manifest.cpp batch_summary.cpp)
 target_include_directories(wheelset_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The Python module (python/) links this static library into a shared object.
+set_target_properties(wheelset_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(wheelset_cli PRIVATE WHEELSET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wheelset_cli PUBLIC wheelset::kin
                       PRIVATE CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json wheelset_plplot
