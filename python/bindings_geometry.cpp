@@ -62,8 +62,7 @@ std::optional<ProfileFormat> format_of(const std::optional<std::string>& format)
 }
 
 Profile profile_of(ProfileReadReport report) {
-  return {std::move(report.points), kind_name(report.kind), report.format,
-          std::move(report.notes)};
+  return {std::move(report.points), kind_name(report.kind), report.format, std::move(report.notes)};
 }
 
 ProfileFormatOptions format_options(const std::optional<std::string>& kind,
@@ -102,7 +101,8 @@ ProfileCurve curve_from_arrays(const DoubleArray& lateral, const DoubleArray& ve
 standard::AnalyticProfile standard_profile(const std::string& name) {
   std::string key;
   for (const char c : name)
-    key += (c == ' ' || c == '_') ? '-' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    key += (c == ' ' || c == '_') ? '-'
+                                  : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   using standard::En15302Wheel;
   if (key == "S1002") return standard::S1002Wheel();
   if (key == "S1002-PUBLISHED")
@@ -123,9 +123,8 @@ standard::AnalyticProfile standard_profile(const std::string& name) {
 }
 
 const std::vector<std::string> kStandardNames = {
-    "S1002",     "S1002-published", "60E1",      "60E1-10.228", "54E1",
-    "60E2",      "EN15302-A",       "EN15302-B", "EN15302-H",   "EN15302-I",
-    "EN15302-C", "EN15302-rail-A"};
+    "S1002",     "S1002-published", "60E1",      "60E1-10.228", "54E1",      "60E2",
+    "EN15302-A", "EN15302-B",       "EN15302-H", "EN15302-I",   "EN15302-C", "EN15302-rail-A"};
 
 standard::En13715Flange flange_of(double thickness, double height) {
   standard::En13715Flange f;
@@ -299,8 +298,8 @@ py::dict conicity_dict(const DeltaRFunction& dr, const std::vector<double>& ampl
       points[i] = equivalent_conicity(dr, amplitudes[i]);
   }
   const std::size_t n = points.size();
-  std::vector<double> amplitude(n), nonlinear(n), regression(n), harmonic(n), y_minus(n),
-      y_plus(n), factor(n);
+  std::vector<double> amplitude(n), nonlinear(n), regression(n), harmonic(n), y_minus(n), y_plus(n),
+      factor(n);
   std::vector<bool> extrapolated(n);
   for (std::size_t i = 0; i < n; ++i) {
     amplitude[i] = points[i].amplitude;
@@ -374,7 +373,8 @@ void bind_profiles(py::module_& m) {
       .def_property_readonly(
           "source", [](const Profile& p) { return p.points.source; }, "file name or description")
       .def_property_readonly(
-          "kind", [](const Profile& p) -> py::object {
+          "kind",
+          [](const Profile& p) -> py::object {
             return p.kind.empty() ? py::object(py::none()) : py::object(py::str(p.kind));
           },
           "\"wheel\", \"rail\" or None")
@@ -390,8 +390,8 @@ void bind_profiles(py::module_& m) {
           "The C4 quintic spline through the points, split at the breaks; smoothed when "
           "smoothing (a filter wavelength [m]) > 0.")
       .def("__repr__", [](const Profile& p) {
-        return "<wheelset_kin.Profile " + p.points.source + ": " +
-               std::to_string(p.points.size()) + " points>";
+        return "<wheelset_kin.Profile " + p.points.source + ": " + std::to_string(p.points.size()) +
+               " points>";
       });
 
   m.def(
@@ -410,8 +410,8 @@ void bind_profiles(py::module_& m) {
       "InputError (file:line: problem) for a file that cannot be used.");
   m.def(
       "parse_profile",
-      [](const std::string& text, const std::string& source,
-         const std::optional<std::string>& kind, const std::optional<std::string>& format) {
+      [](const std::string& text, const std::string& source, const std::optional<std::string>& kind,
+         const std::optional<std::string>& format) {
         const ProfileFormatOptions options = format_options(kind, format);
         py::gil_scoped_release release;
         return profile_of(parse_profile_any(text, source, options));
@@ -426,12 +426,10 @@ void bind_profiles(py::module_& m) {
       "A standard profile from its published analytic definition (sections of polynomials, "
       "lines and arcs). Lateral and vertical coordinates in metres.")
       .def_property_readonly("name", &standard::AnalyticProfile::name)
-      .def_property_readonly("lower", &standard::AnalyticProfile::lower,
-                             "start of the domain [m]")
+      .def_property_readonly("lower", &standard::AnalyticProfile::lower, "start of the domain [m]")
       .def_property_readonly("upper", &standard::AnalyticProfile::upper, "end of the domain [m]")
       .def_property_readonly(
-          "junctions",
-          [](const standard::AnalyticProfile& p) { return to_array(p.junctions()); },
+          "junctions", [](const standard::AnalyticProfile& p) { return to_array(p.junctions()); },
           "interior section boundaries [m]")
       .def_property_readonly(
           "curvature_breaks",
@@ -859,8 +857,8 @@ void bind_en15302(py::module_& m) {
         }
         return delta_r_dict(t);
       },
-      py::arg("left"), py::arg("right") = nullptr, py::arg("y_max") = 0.010,
-      py::arg("step") = 1e-4, py::arg("scan_step") = 2e-5,
+      py::arg("left"), py::arg("right") = nullptr, py::arg("y_max") = 0.010, py::arg("step") = 1e-4,
+      py::arg("scan_step") = 2e-5,
       "The EN 15302 rolling-radius difference: each wheel displaced by y (toward the RIGHT "
       "rail, no roll, no yaw) and lowered onto its own rail; y = -y_max ... y_max [m] in steps "
       "of `step` [m]. `right`: a different right side (default: as the left). A dict of arrays: "

@@ -177,9 +177,9 @@ py::array_t<double> table_array(const TaylorCoefficients::Table& t) {
 // A value of analyse() in SI units checked against the CLI's range for it (in its units).
 void check_range(const char* name, double value, double lo, double hi, const char* unit) {
   if (!(value >= lo && value <= hi))
-    throw InputError("analyse: " + std::string(name) + " = " + std::to_string(value) + " " +
-                     unit + " is outside " + std::to_string(lo) + " ... " + std::to_string(hi) +
-                     " " + unit + " (SI units: metres, radians)");
+    throw InputError("analyse: " + std::string(name) + " = " + std::to_string(value) + " " + unit +
+                     " is outside " + std::to_string(lo) + " ... " + std::to_string(hi) + " " +
+                     unit + " (SI units: metres, radians)");
 }
 
 struct AnalyseArguments {
@@ -305,8 +305,7 @@ void bind_motion(py::module_& m) {
       .def_property_readonly(
           "roll", [](const TaylorCoefficients& t) { return table_array(t.roll); }, "b_ij")
       .def_property_readonly(
-          "forward", [](const TaylorCoefficients& t) { return table_array(t.forward); },
-          "c_ij [m]")
+          "forward", [](const TaylorCoefficients& t) { return table_array(t.forward); }, "c_ij [m]")
       .def_property_readonly(
           "lateral", [](const TaylorCoefficients& t) { return table_array(t.lateral); },
           "y_ij [m] (y toward +e2)")
@@ -329,8 +328,8 @@ void bind_motion(py::module_& m) {
                              "kappa of Omega(A) = alpha (1 + kappa A^2), A = max|psi| [1/rad^2]")
       .def_property_readonly("beta_roll", &TaylorCoefficients::beta_roll,
                              "beta of eq. (7) in the roll normalisation [1/rad^2]")
-      .def("frequency_ratio_at", &TaylorCoefficients::frequency_ratio_at,
-           py::arg("yaw_amplitude"), "Omega/omega to second order in the yaw amplitude [rad]")
+      .def("frequency_ratio_at", &TaylorCoefficients::frequency_ratio_at, py::arg("yaw_amplitude"),
+           "Omega/omega to second order in the yaw amplitude [rad]")
       .def("symmetry_zero_size", &TaylorCoefficients::symmetry_zero_size, py::arg("up_to") = 3,
            "largest |coefficient| among those the symmetries make zero");
 

@@ -19,7 +19,7 @@ def test_orbit_wavelength_is_klingels(knife_edge):
         o = wk.orbit(knife_edge, amplitude)
         assert o["ok"], o["message"]
         assert o["wavelength"] == pytest.approx(klingel, rel=1e-6)
-        assert o["frequency_ratio"] == pytest.approx(math.sqrt(H * R / D), rtol=1e-6)
+        assert o["frequency_ratio"] == pytest.approx(math.sqrt(H * R / D), rel=1e-6)
         assert o["equivalent_conicity"] == pytest.approx(H, rel=2e-6)
         assert o["closure_error"] < 1e-10
         traj = o["trajectory"]
