@@ -97,6 +97,11 @@ if(WHEELSET_BUILD_TESTS)
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/s1002_uic60.py
             --out ${CMAKE_CURRENT_BINARY_DIR}/example_s1002_uic60
             --profiles ${WHEELSET_PROFILE_DIR})
+  add_test(NAME python.installed
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+            -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/installed -DSITE=${WHEELSET_PYTHON_INSTALL_DIR}
+            -DPYTHON=${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
+  set_tests_properties(python.installed PROPERTIES LABELS python TIMEOUT 300)
   set_tests_properties(python.pytest python.example_s1002_uic60 PROPERTIES
     LABELS python ENVIRONMENT "${python_env}" TIMEOUT 300)
 endif()
