@@ -38,6 +38,8 @@ option(WHEELSET_BUILD_PYTHON "Build the Python package wheelset_kin (pybind11)"
 if(NOT WHEELSET_BUILD_PYTHON)
   if(wheelset_python_missing)
     message(STATUS "Python package wheelset_kin not built: ${wheelset_python_missing} not found")
+  elseif(WHEELSET_SANITIZE)
+    message(STATUS "Python package wheelset_kin not built: off under WHEELSET_SANITIZE")
   else()
     message(STATUS "Python package wheelset_kin not built (WHEELSET_BUILD_PYTHON=OFF)")
   endif()
@@ -81,8 +83,9 @@ foreach(file ${package_files})
   install(FILES wheelset_kin/${file} DESTINATION ${WHEELSET_PYTHON_INSTALL_DIR}/wheelset_kin)
 endforeach()
 
-# pytest (tests/python) and the example, label "python".
-if(WHEELSET_BUILD_TESTS)
+# pytest (tests/python) and the example, label "python"; not under the sanitizers (an
+# instrumented extension does not load into the system's interpreter).
+if(WHEELSET_BUILD_TESTS AND NOT WHEELSET_SANITIZE)
   set(python_env
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
     "PYTHONDONTWRITEBYTECODE=1"
