@@ -471,7 +471,9 @@ void bind_profiles(py::module_& m) {
         "blended; \"S1002-published\": the published sections), 60E1 = UIC60 (R300/R80 at "
         "10.5 mm; \"60E1-10.228\"), 54E1, 60E2 (EN 13674-1), the EN 15302 reference wheels "
         "A, B, H, I, C and rail A. Rails un-inclined. Coordinates in metres.");
-  m.def("standard_profile_names", [] { return kStandardNames; });
+  m.def(
+      "standard_profile_names", [] { return kStandardNames; },
+      "The names standard_profile() takes.");
   m.def(
       "s1002_family",
       [](double thickness, double height, bool published) -> standard::AnalyticProfile {
@@ -631,8 +633,9 @@ void bind_track(py::module_& m) {
            }),
            py::arg("wheel"), py::arg("rail"), py::arg("setup") = TrackSetup{},
            "The same from profiles (interpolated by splines, split at their breaks).")
-      .def_property_readonly("setup", &Track::setup)
-      .def_property_readonly("wheel_profile", &Track::wheel_profile)
+      .def_property_readonly("setup", &Track::setup, "the TrackSetup (metres)")
+      .def_property_readonly("wheel_profile", &Track::wheel_profile,
+                             "the wheel profile F(s) [m], s from the taping line")
       .def_property_readonly("rail", &Track::rail, "the placed rail head Z(q) [m]")
       .def_property_readonly("taping_line", &Track::taping_line, "[m]")
       .def_property_readonly("rail_cant", &Track::rail_cant, "[rad]")

@@ -309,10 +309,13 @@ void bind_motion(py::module_& m) {
       .def_property_readonly(
           "lateral", [](const TaylorCoefficients& t) { return table_array(t.lateral); },
           "y_ij [m] (y toward +e2)")
-      .def("a", &TaylorCoefficients::a, py::arg("i"), py::arg("j"))
-      .def("b", &TaylorCoefficients::b, py::arg("i"), py::arg("j"))
-      .def("c", &TaylorCoefficients::c, py::arg("i"), py::arg("j"))
-      .def("y", &TaylorCoefficients::y, py::arg("i"), py::arg("j"))
+      .def("a", &TaylorCoefficients::a, py::arg("i"), py::arg("j"),
+           "a_ij of the yaw rate [1/rad^(i+j-1)]")
+      .def("b", &TaylorCoefficients::b, py::arg("i"), py::arg("j"), "b_ij of the roll rate")
+      .def("c", &TaylorCoefficients::c, py::arg("i"), py::arg("j"),
+           "c_ij of the forward rate [m/rad^(i+j)]")
+      .def("y", &TaylorCoefficients::y, py::arg("i"), py::arg("j"),
+           "y_ij of the lateral displacement [m/rad^(i+j)]")
       .def_property_readonly("a01", &TaylorCoefficients::a01)
       .def_property_readonly("a03", &TaylorCoefficients::a03)
       .def_property_readonly("a21", &TaylorCoefficients::a21)
