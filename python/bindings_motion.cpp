@@ -1,6 +1,7 @@
 // wheelset_kin._core, part 2: the linear kinematics (corrected eq. 8), the Taylor coefficients of
 // eq. (6), the CVODE orbits and the backbone (motion/integrator.hpp), and analyse(), the CLI's
-// whole computation (src/analysis.hpp) returned as its JSON document (src/report.hpp).
+// whole computation (src/analysis.hpp) returned as its JSON document (src/report.hpp); the pairs
+// of a batch manifest and one batch row (src/batch.hpp), for wheelset_kin.batch().
 // SI units (metres, radians); rates per unit spin rate; time is the spin angle [rad].
 #include <cmath>
 #include <optional>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "analysis.hpp"
+#include "batch.hpp"
 #include "bindings.hpp"
 #include "local_profiles.hpp"
 #include "report.hpp"
@@ -175,11 +177,12 @@ py::array_t<double> table_array(const TaylorCoefficients::Table& t) {
 }
 
 // A value of analyse() in SI units checked against the CLI's range for it (in its units).
-void check_range(const char* name, double value, double lo, double hi, const char* unit) {
+void check_range(const char* name, double value, double lo, double hi, const char* unit,
+                 const char* caller = "analyse") {
   if (!(value >= lo && value <= hi))
-    throw InputError("analyse: " + std::string(name) + " = " + std::to_string(value) + " " + unit +
-                     " is outside " + std::to_string(lo) + " ... " + std::to_string(hi) + " " +
-                     unit + " (SI units: metres, radians)");
+    throw InputError(std::string(caller) + ": " + std::string(name) + " = " +
+                     std::to_string(value) + " " + unit + " is outside " + std::to_string(lo) +
+                     " ... " + std::to_string(hi) + " " + unit + " (SI units: metres, radians)");
 }
 
 struct AnalyseArguments {
@@ -276,9 +279,148 @@ py::object analyse(const AnalyseArguments& a) {
   return py::module_::import("json").attr("loads")(text);
 }
 
+// A nlohmann document as Python objects (through the json module: the same numbers).
+py::object python_of(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+nlohmann::json json_of(const py::object& o) {
+  return nlohmann::json::parse(py::module_::import("json").attr("dumps")(o).cast<std::string>());
+}
+
+// A batch pair as a dict (the manifest's columns in its units, mm and 1:N) and back.
+nlohmann::json pair_json(const cli::BatchPair& p) {
+  const auto optional = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  return {{"index", p.index},
+          {"id", p.id},
+          {"wheel", p.wheel},
+          {"rail", p.rail},
+          {"wheel_right", p.wheel_right},
+          {"rail_right", p.rail_right},
+          {"gauge_mm", p.gauge_mm},
+          {"inclination", p.inclination},
+          {"flange_back_mm", p.flange_back_mm},
+          {"radius_mm", p.radius_mm},
+          {"chainage_m", optional(p.chainage_m)},
+          {"mileage_km", optional(p.mileage_km)},
+          {"line", p.line}};
+}
+cli::BatchPair pair_of(const nlohmann::json& j) {
+  cli::BatchPair p;
+  try {
+    p.index = j.at("index").get<std::size_t>();
+    p.id = j.at("id").get<std::string>();
+    p.wheel = j.at("wheel").get<std::string>();
+    p.rail = j.at("rail").get<std::string>();
+    p.wheel_right = j.value("wheel_right", "");
+    p.rail_right = j.value("rail_right", "");
+    p.gauge_mm = j.at("gauge_mm").get<double>();
+    p.inclination = j.at("inclination").get<double>();
+    p.flange_back_mm = j.at("flange_back_mm").get<double>();
+    p.radius_mm = j.at("radius_mm").get<double>();
+    if (j.contains("chainage_m") && j["chainage_m"].is_number()) p.chainage_m = j["chainage_m"];
+    if (j.contains("mileage_km") && j["mileage_km"].is_number()) p.mileage_km = j["mileage_km"];
+    p.line = j.value("line", 0);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(std::string("batch pair: ") + e.what() +
+                     " (a pair as batch_pairs() gives it: index, id, wheel, rail, gauge_mm, "
+                     "inclination, flange_back_mm, radius_mm)");
+  }
+  return p;
+}
+
+// The settings of a batch in the CLI's units, from SI arguments.
+cli::BatchOptions batch_options(const std::string& analyses, std::optional<double> smoothing,
+                                double rtol) {
+  cli::BatchOptions b;
+  if (analyses != "all" && analyses != "en15302" && analyses != "exact3d")
+    throw InputError("batch: analyses must be \"all\", \"en15302\" or \"exact3d\", not \"" +
+                     analyses + "\"");
+  b.exact_3d = analyses != "en15302";
+  b.en15302 = analyses != "exact3d";
+  if (smoothing) {
+    check_range("smoothing", *smoothing, 0.0, 0.05, "m", "batch");
+    b.defaults.smoothing_mm = *smoothing * 1e3;
+  }
+  check_range("rtol", rtol, 1e-13, 1e-3, "", "batch");
+  b.defaults.rtol = rtol;
+  return b;
+}
+
 }  // namespace
 
 void bind_motion(py::module_& m) {
+  m.def(
+      "batch_pairs",
+      [](std::optional<std::string> manifest, std::optional<std::string> wheels,
+         std::optional<std::string> rails, const std::string& pairing, double gauge,
+         double inclination, double flange_back, double radius) {
+        cli::PairDefaults d;
+        check_range("gauge", gauge, 1.0, 1.7, "m", "batch");
+        check_range("inclination", inclination, 0.0, 1000.0, "(1:N)", "batch");
+        check_range("flange_back", flange_back, 0.9, 1.7, "m", "batch");
+        check_range("radius", radius, 0.1, 1.5, "m", "batch");
+        d.gauge_mm = gauge * 1e3;
+        d.inclination = inclination;
+        d.flange_back_mm = flange_back * 1e3;
+        d.radius_mm = radius * 1e3;
+        if (pairing != "cross" && pairing != "zip")
+          throw InputError("batch: pairing must be \"cross\" or \"zip\", not \"" + pairing + "\"");
+        std::vector<cli::BatchPair> pairs;
+        if (manifest) {
+          if (wheels || rails) throw InputError("batch: give a manifest, or wheels and rails");
+          pairs = cli::read_batch_manifest(*manifest, d);
+        } else if (wheels && rails) {
+          pairs = cli::pair_files(*wheels, *rails,
+                                  pairing == "zip" ? cli::Pairing::kZip : cli::Pairing::kCross, d);
+        } else {
+          throw InputError("batch: give a manifest (CSV), or wheels and rails (file patterns)");
+        }
+        nlohmann::json out = nlohmann::json::array();
+        for (const auto& p : pairs) out.push_back(pair_json(p));
+        return python_of(out);
+      },
+      py::arg("manifest") = py::none(), py::kw_only(), py::arg("wheels") = py::none(),
+      py::arg("rails") = py::none(), py::arg("pairing") = "cross", py::arg("gauge") = 1.435,
+      py::arg("inclination") = 40.0, py::arg("flange_back") = 1.360, py::arg("radius") = 0.460,
+      "The pairs of a batch (wheelset-kin batch --manifest, or --wheels/--rails with pairing "
+      "\"cross\" or \"zip\"): a list of dicts (index, id, wheel, rail, wheel_right, "
+      "rail_right, gauge_mm, inclination (1:N), flange_back_mm, radius_mm, chainage_m, "
+      "mileage_km, line), the manifest's columns in its units. gauge, flange_back, radius [m] "
+      "and inclination (1:N) are the defaults of the columns left out. Raises InputError naming "
+      "the manifest's line.");
+  m.def(
+      "batch_settings",
+      [](const std::string& analyses, std::optional<double> smoothing, double rtol) {
+        return cli::batch_settings_text(batch_options(analyses, smoothing, rtol));
+      },
+      py::kw_only(), py::arg("analyses") = "all", py::arg("smoothing") = py::none(),
+      py::arg("rtol") = 1e-10,
+      "The settings of batch_row() checked (InputError otherwise) and described as the CLI's "
+      "batch records them (batch.json's settings).");
+  m.def(
+      "batch_row",
+      [](const py::object& pair, const std::string& analyses, std::optional<double> smoothing,
+         double rtol) {
+        const cli::BatchPair p = pair_of(json_of(pair));
+        const cli::BatchOptions b = batch_options(analyses, smoothing, rtol);
+        nlohmann::json row;
+        {
+          py::gil_scoped_release release;
+          row = cli::batch_row(p, b);
+        }
+        return python_of(row);
+      },
+      py::arg("pair"), py::kw_only(), py::arg("analyses") = "all",
+      py::arg("smoothing") = py::none(), py::arg("rtol") = 1e-10,
+      "One pair's row of the batch, as a line of the CLI's summary.jsonl (schema "
+      "wheelset-kin-batch-row/1; its keys name their units): status \"ok\" or \"error\" with "
+      "the message (a bad file is a row, not an exception), nominal, conicity at 1 ... 6 mm, "
+      "jumps within 6 mm, flange_contact_from_mm, warnings. analyses: \"all\", \"en15302\" or "
+      "\"exact3d\"; smoothing [m] (default: the single run's rule); rtol (CVODE). Releases "
+      "the GIL.");
+
   m.def(
       "linear_kinematics",
       [](double r, double d, double h, double c2w, double c2r) {

@@ -45,6 +45,9 @@ from ._core import (
     orbit,
     backbone,
     analyse,
+    batch_pairs,
+    batch_row,
+    batch_settings,
 )
 
 __all__ = [
@@ -76,6 +79,9 @@ __all__ = [
     "orbit",
     "backbone",
     "analyse",
+    "batch_pairs",
+    "batch_row",
+    "batch_settings",
     "batch",
 ]
 
@@ -83,14 +89,87 @@ InputError.__module__ = "wheelset_kin"
 ComputationError.__module__ = "wheelset_kin"
 
 
-def batch(manifest, client=None):
-    """Runs a fleet of wheel/rail pairs (issue 18, section 2): NOT WRITTEN YET.
+def _batch_row_task(pair, analyses, smoothing, rtol):
+    """One pair's row (a Dask task: imported by name on the worker)."""
+    from . import _core
 
-    The place of ``wheelset_kin.batch(manifest, client=None)``: the pairs of a batch manifest
-    run serially, on threads, or on a Dask client's workers, returning the rows of the CLI's
-    batch (``summary.jsonl``). It waits for the CLI's batch mode (src/batch.*).
+    return _core.batch_row(pair, analyses=analyses, smoothing=smoothing, rtol=rtol)
+
+
+def batch(
+    manifest=None,
+    client=None,
+    *,
+    wheels=None,
+    rails=None,
+    pairing="cross",
+    analyses="all",
+    gauge=1.435,
+    inclination=40.0,
+    flange_back=1.360,
+    radius=0.460,
+    smoothing=None,
+    rtol=1e-10,
+    jobs=None,
+):
+    """Runs a fleet of wheel/rail pairs: the rows of ``wheelset-kin batch`` (``summary.jsonl``).
+
+    The pairs come from ``manifest`` (the CLI's manifest CSV: ``wheel``, ``rail`` and the
+    optional columns ``id``, ``gauge``, ``inclination``, ``flange_back``, ``radius``,
+    ``wheel_right``, ``rail_right``, ``chainage_m``, ``mileage_km``; relative paths from its
+    folder), or from two file patterns ``wheels`` and ``rails`` (``pairing`` "cross": every wheel
+    with every rail; "zip": the i-th with the i-th).
+
+    Where they run:
+
+    - ``client`` a ``distributed.Client``: one task per pair on its workers (they must import
+      ``wheelset_kin`` and read the profile files at the same paths);
+    - else on ``jobs`` threads (default: all cores; the computation releases the GIL), serially
+      with ``jobs=1``.
+
+    Settings in SI units, as the CLI's defaults of the columns left out: ``gauge``,
+    ``flange_back``, ``radius`` [m]; ``inclination`` N of 1:N (0: the rail file is already
+    inclined); ``smoothing`` [m] (default: the single run's rule); ``rtol`` (CVODE);
+    ``analyses`` "all" (EN 15302 and exact 3D), "en15302" or "exact3d".
+
+    Returns the rows in the manifest's order, each a dict equal to the CLI's row of that pair
+    (keys with their units: ``_mm``, ``_m``): ``status`` "ok" or "error" with ``message`` (a bad
+    file is an error row, not an exception), ``nominal``, ``conicity`` at 1 ... 6 mm, ``jumps``,
+    ``flange_contact_from_mm``, ``warnings``. Raises :class:`InputError` for a manifest that
+    cannot be read (naming its line) or bad settings.
     """
-    raise NotImplementedError(
-        "wheelset_kin.batch() is not available yet: it needs the CLI's batch mode (issue 18, "
-        "section 2)"
+    from . import _core
+
+    pairs = _core.batch_pairs(
+        manifest,
+        wheels=wheels,
+        rails=rails,
+        pairing=pairing,
+        gauge=gauge,
+        inclination=inclination,
+        flange_back=flange_back,
+        radius=radius,
     )
+    settings = dict(analyses=analyses, smoothing=smoothing, rtol=rtol)
+    _core.batch_settings(**settings)  # checked here, before any task runs
+    if client is not None:
+        futures = client.map(
+            _batch_row_task,
+            pairs,
+            analyses=analyses,
+            smoothing=smoothing,
+            rtol=rtol,
+            pure=False,
+            key=["wheelset-kin-batch-" + str(p["index"]) for p in pairs],
+        )
+        rows = client.gather(futures)
+    elif jobs == 1:
+        rows = [_core.batch_row(p, **settings) for p in pairs]
+    else:
+        import concurrent.futures
+        import os
+
+        workers = jobs or os.cpu_count() or 1
+        with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
+            rows = list(pool.map(lambda p: _core.batch_row(p, **settings), pairs))
+    return sorted(rows, key=lambda r: r["index"])

@@ -1,6 +1,6 @@
 """Type stubs of wheelset_kin (the definitions are in _core.pyi). SI units: metres, radians."""
 
-from typing import Any, NoReturn, Optional
+from typing import Any, Optional
 
 from ._core import (
     __version__ as __version__,
@@ -31,9 +31,28 @@ from ._core import (
     orbit as orbit,
     backbone as backbone,
     analyse as analyse,
+    batch_pairs as batch_pairs,
+    batch_row as batch_row,
+    batch_settings as batch_settings,
 )
 
 __all__: list[str]
 
-def batch(manifest: Any, client: Optional[Any] = None) -> NoReturn:
-    """Not written yet (issue 18, section 2): raises NotImplementedError."""
+def batch(
+    manifest: Optional[str] = None,
+    client: Optional[Any] = None,
+    *,
+    wheels: Optional[str] = None,
+    rails: Optional[str] = None,
+    pairing: str = "cross",
+    analyses: str = "all",
+    gauge: float = 1.435,
+    inclination: float = 40.0,
+    flange_back: float = 1.360,
+    radius: float = 0.460,
+    smoothing: Optional[float] = None,
+    rtol: float = 1e-10,
+    jobs: Optional[int] = None,
+) -> list[dict[str, Any]]:
+    """The rows of ``wheelset-kin batch`` (summary.jsonl), in the manifest's order: serially
+    (jobs=1), on threads, or on a Dask client's workers (client). SI settings [m]."""

@@ -364,3 +364,30 @@ def analyse(
     rtol: float = 1e-10,
 ) -> dict[str, Any]:
     """The CLI's JSON document for the same input (arguments in SI; inclination N of 1:N)."""
+
+def batch_pairs(
+    manifest: Optional[str] = None,
+    *,
+    wheels: Optional[str] = None,
+    rails: Optional[str] = None,
+    pairing: str = "cross",
+    gauge: float = 1.435,
+    inclination: float = 40.0,
+    flange_back: float = 1.360,
+    radius: float = 0.460,
+) -> list[dict[str, Any]]:
+    """The pairs of a batch manifest (or of two file patterns) as dicts, in the manifest's units."""
+
+def batch_settings(
+    *, analyses: str = "all", smoothing: Optional[float] = None, rtol: float = 1e-10
+) -> str:
+    """The batch settings checked, as the CLI's batch records them."""
+
+def batch_row(
+    pair: dict[str, Any],
+    *,
+    analyses: str = "all",
+    smoothing: Optional[float] = None,
+    rtol: float = 1e-10,
+) -> dict[str, Any]:
+    """One pair's row of the CLI's summary.jsonl (a bad file is an error row). Releases the GIL."""
