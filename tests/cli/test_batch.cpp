@@ -171,7 +171,7 @@ TEST(LineAnalysis, MovingMeanExceedancesAndPermissibleSpeed) {
                             Expected{230, 0, 400, 0.50, 5}, Expected{INFINITY, 0, 400, 0.50, 5}}) {
     SCOPED_TRACE(e.up_to_kmh);
     ASSERT_EQ(band(e.up_to_kmh).size(), 1u);
-    const Exceedance& x = band(e.up_to_kmh)[0];
+    const Exceedance x = band(e.up_to_kmh)[0];
     EXPECT_EQ(x.from_m, e.from_m);
     EXPECT_EQ(x.to_m, e.to_m);
     EXPECT_NEAR(x.max_mean, e.max_mean, 1e-15);
