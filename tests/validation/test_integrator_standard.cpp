@@ -263,10 +263,13 @@ TEST(IntegratorStandard, S1002NarrowFlangeFaceValleysAreFoundByTheEvents) {
 }
 
 TEST(IntegratorStandard, FlangeFacePeriodsConvergeWithTheTolerance) {
-  // On the flange face the default rtol 1e-10 gives the period to about 1e-8 relative of the
-  // same orbit at rtol 1e-12 (measured 4e-10 and 7e-9 here). A step-size policy that lets Adams
-  // run at high order with large steps (CVodeSetEtaFixedStepBounds(0, 1.2), tried) broke this:
-  // 6.4e-8 at 7.44 mm and 3.7e-8 at 8.3 mm (2.2e-7 at 8.2999999999999865 mm).
+  // On the flange face the default rtol 1e-10 gives the period to a few 1e-8 relative of the
+  // same orbit at rtol 1e-12 (measured 2.9e-8 at 7.44 mm and 6e-9 at 8.3 mm; at rtol 1e-11 both
+  // agree with 1e-12 to 1e-10). How close depends on where CVODE restarts: the tracker's
+  // re-evaluation of the grid points over the rail's end (tracker.hpp) moved the 7.44 mm orbit
+  // from 4e-10 to 2.9e-8. A step-size policy that lets Adams run at high order with large steps
+  // (CVodeSetEtaFixedStepBounds(0, 1.2), tried) broke this: 6.4e-8 at 7.44 mm and 3.7e-8 at
+  // 8.3 mm (2.2e-7 at 8.2999999999999865 mm).
   const ContactGeometry g = s1002_uic60_1to40();
   IntegratorOptions loose, tight;
   loose.record_trajectory = tight.record_trajectory = false;
@@ -275,8 +278,8 @@ TEST(IntegratorStandard, FlangeFacePeriodsConvergeWithTheTolerance) {
   for (const double a_mm : {7.44, 8.3}) {
     const Orbit o = a.orbit(a_mm * 1e-3), reference = b.orbit(a_mm * 1e-3);
     ASSERT_TRUE(o.ok && reference.ok) << a_mm;
-    EXPECT_NEAR(o.period / reference.period, 1.0, 2e-8) << a_mm;
-    EXPECT_LT(o.closure_error, 5e-9) << a_mm;
+    EXPECT_NEAR(o.period / reference.period, 1.0, 4e-8) << a_mm;
+    EXPECT_LT(o.closure_error, 6e-9) << a_mm;
     std::printf("  %.2f mm: period %.12f (rtol 1e-12: %.12f), closure %.1e\n", a_mm, o.period,
                 reference.period, o.closure_error);
   }

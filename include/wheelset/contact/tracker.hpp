@@ -27,8 +27,11 @@
 //     moves the wheel points mostly along the track, which does not change G.
 //  3. Each grid point keeps its value from its last evaluation and the bound summed over the
 //     steps since. It is evaluated again only when that lower bound could be below the tracking
-//     threshold, or its rail point could have moved more than W. The whole grid is evaluated at
-//     the start and after every switch.
+//     threshold, or its rail point could have moved more than W. A point whose rail point lies
+//     beyond the rail's ends has no gap to bound (it can meet the rail's flank at its edge with
+//     any gap): it is evaluated again as soon as its rail point can have travelled that far
+//     (the S1002 flange face over the 60E1 flank's end at 1:40, where the jump back from the
+//     flange was missed). The whole grid is evaluated at the start and after every switch.
 //  4. The local minima of the grid (away from the contact, GlobalCheckOptions::exclusion) whose
 //     gap is below the tracking threshold `track + 2 × (the bound of the next step)` are polished
 //     by Newton in (χ, δ) with the exact profile derivatives, and followed. The next step's bound
@@ -131,7 +134,12 @@ class ContactTracker {
           d.since_vertical[k] += d.step.vertical;
           d.since_lateral[k] += d.step.lateral;
           const double S = d.slope[k];
+          // A point whose rail point was off the rail has no gap to bound: it is evaluated
+          // again as soon as its rail point can have reached the rail's end (its gap there can
+          // be anything: the flange face meets the rail's flank at its edge).
           if (d.since_lateral[k] > options_.window ||
+              (d.off_rail[k] > 0 &&
+               d.since_lateral[k] + 2 * growth_ * d.step.lateral >= d.off_rail[k]) ||
               d.value[k] - (d.since_vertical[k] + S * d.since_lateral[k]) <
                   options_.track + 2 * growth_ * (d.step.vertical + S * d.step.lateral))
             refresh(d, f, k);
@@ -298,7 +306,8 @@ class ContactTracker {
     std::vector<double> wheel_slope, d_chi;             // c_w' and G_χ of the circle minimum
     std::vector<double> value, slope, delta_star;       // the grid's circle minima and their δ
     std::vector<double> since_vertical, since_lateral;  // the bound since each was evaluated
-    Bound step;                                         // the bound of the last step
+    std::vector<double> off_rail;  // how far beyond the rail's ends its rail point was (0: on)
+    Bound step;                    // the bound of the last step
     double a_max = 0.0, py_max = 0.0, radius_max = 0.0;
     Pose last;
     std::array<Followed, kTracked> tracked{};
@@ -357,6 +366,7 @@ class ContactTracker {
     d.d_chi.assign(d.chi.size(), 0.0);
     d.since_vertical.assign(d.chi.size(), 0.0);
     d.since_lateral.assign(d.chi.size(), 0.0);
+    d.off_rail.assign(d.chi.size(), 0.0);
     // The rail: Hermite table (value, slope) and the largest slope per block of `window`.
     const LocalProfile& rl = g_.rail[k];
     Table& t = tables_[k];
@@ -422,7 +432,8 @@ class ContactTracker {
     const Table& t = tables_[index(d.side)];
     d.delta_star[k] = f.delta;
     d.d_chi[k] = 0.0;
-    if (!(u >= t.lower && u <= t.upper)) return std::numeric_limits<double>::infinity();
+    d.off_rail[k] = std::max({0.0, t.lower - u, u - t.upper});
+    if (d.off_rail[k] > 0) return std::numeric_limits<double>::infinity();
     double e[3];
     t.evaluate(u, e);
     // ∂p/∂δ = (a cos δ, 0, −a sin δ), ∂²p/∂δ² = −(p_x, 0, p_z).

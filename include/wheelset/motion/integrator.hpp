@@ -391,13 +391,24 @@ class KinematicIntegrator {
     return full();
   }
   bool usable(const ContactState& s) const { return s.ok(); }
+  // The solve converged to another minimum than the followed contact's (a nearly conformal
+  // valley, where the gap is within micrometres over millimetres of the wheel and Newton's
+  // steps are long): the contact point moved farther than a continuous branch moves in one
+  // trial step. Rejected like a failed solve, so CVODE shortens the step and the jump (an event,
+  // or the tracker's located crossing) is found where it happens.
+  bool left_branch(const ContactState& s) const {
+    if (!options_.detect_jumps) return false;
+    for (const Side side : kBothSides)
+      if (std::abs(s.chi(side) - current_.chi(side)) > kBranchJump) return true;
+    return false;
+  }
 
   static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
     auto* self = static_cast<KinematicIntegrator*>(data);
     const double* u = N_VGetArrayPointer(y);
     double* du = N_VGetArrayPointer(ydot);
     const ContactState s = self->solve_state(u[0], u[1], self->current_);
-    if (!self->usable(s)) {
+    if (!self->usable(s) || self->left_branch(s)) {
       ++self->rhs_failures_;
       return 1;  // recoverable: CVODE retries with a smaller step
     }
@@ -485,6 +496,12 @@ class KinematicIntegrator {
   // [m] Past a fold the contact can land on a noise dent next to the merged minimum, closer than
   // min_jump (measured profiles); any distinct minimum ends the branch's failure there.
   static constexpr double kFoldJump = 1e-5;
+  // [m] A minimum this far into penetration after a switch at a gap root crossed zero before the
+  // root (at a two-point contact the pose does not move, so nothing else can put it there).
+  static constexpr double kCascadeDepth = 1e-8;
+  // [m] A contact point that moves this far in one trial step has left its branch (the grid
+  // step of the tracker's scan: a continuous branch moves far less between the steps).
+  static constexpr double kBranchJump = 1e-3;
 
   // At a fold of `side` (the contact's minimum merges with a maximum and vanishes) with no
   // distinct target further away: the gap falls away from the fold point on one side of it.
@@ -559,7 +576,7 @@ class KinematicIntegrator {
       if (s.ok()) current_ = s;
       if (flag == CV_ROOT_RETURN) {
         bool half_period = false;
-        if (!handle_events(t, u, phase_root, s, half_period, out)) break;
+        if (!handle_events(t_before, t, u, phase_root, s, half_period, out)) break;
         if (half_period && t > 0.0) {
           ++crossings;
           if (crossings == 1) out.half_period = t;
@@ -625,27 +642,49 @@ class KinematicIntegrator {
   // At a root of the event functions: switches the branch of every side whose gap or fold event
   // fired (re-initialising CVODE there), records the state, and says whether the phase event of
   // `phase_root` (a half period) fired. False (with the message) if CVODE cannot restart.
-  bool handle_events(double t, const double* u, int phase_root, ContactState& s, bool& half_period,
-                     Orbit& out) {
+  //
+  // A switch that leaves another minimum clearly penetrating (settle() switches again at once)
+  // means that minimum crossed zero earlier in the step, unfollowed (born inside it): switching
+  // at the root would be late. The root's switch is then undone and that crossing located on the
+  // interpolant in [t_before, t] (located_cascade()); where it cannot be, the late switch stands
+  // and is counted in Orbit::missed_jumps.
+  bool handle_events(double t_before, double& t, double* u, int phase_root, ContactState& s,
+                     bool& half_period, Orbit& out) {
     int info[6] = {0, 0, 0, 0, 0, 0};
     CVodeGetRootInfo(cvode_.memory(), info);
-    bool reinit = false;
-    for (const Side side : kBothSides) {
-      if (!options_.detect_jumps) break;
-      const bool gap = info[kGapEvent + index(side)] != 0,
-                 fold = info[kFoldEvent + index(side)] != 0;
-      if (!gap && !fold) continue;
-      if (static_cast<int>(out.jumps.size()) >= options_.max_jumps ||
-          !switch_branch(t, u[0], u[1], side, !gap, out)) {
-        // A competing minimum touches, or the gap curvature is merely small (a nearly
-        // conformal contact), but there is no distinct branch to move to: go on. A true end
-        // of the branch stops CVODE later, with its message.
-        continue;
+    const ContactState before = current_;
+    const std::size_t jumps_before = out.jumps.size();
+    const auto switch_fired = [&] {
+      bool switched = false;
+      for (const Side side : kBothSides) {
+        if (!options_.detect_jumps) break;
+        const bool gap = info[kGapEvent + index(side)] != 0,
+                   fold = info[kFoldEvent + index(side)] != 0;
+        if (!gap && !fold) continue;
+        if (static_cast<int>(out.jumps.size()) >= options_.max_jumps ||
+            !switch_branch(t, u[0], u[1], side, !gap, out)) {
+          // A competing minimum touches, or the gap curvature is merely small (a nearly
+          // conformal contact), but there is no distinct branch to move to: go on. A true end
+          // of the branch stops CVODE later, with its message.
+          continue;
+        }
+        switched = true;
       }
-      reinit = true;
-    }
-    if (reinit) {
-      settle(t, u, out);
+      return switched;
+    };
+    const bool fold_fired = info[kFoldEvent] != 0 || info[kFoldEvent + 1] != 0;
+    if (switch_fired()) {
+      // After a fold the pose jumps, and a cascade at the same instant is the true one.
+      if (settle(t, u, out) < -kCascadeDepth && !fold_fired) {
+        out.jumps.resize(jumps_before);  // undone: the cascade's minimum came first
+        current_ = before;
+        root_key_[0] = std::numeric_limits<double>::quiet_NaN();
+        chord_valid_ = false;
+        if (located_cascade(t_before, t, u, s, out)) return true;
+        switch_fired();  // not located: the late switch, counted
+        settle(t, u, out);
+        ++out.missed_jumps;
+      }
       s = current_;
       count_work(out);
       if (CVodeReInit(cvode_.memory(), t, cvode_.state()) < 0) {
@@ -655,6 +694,41 @@ class KinematicIntegrator {
     }
     record(t, u, s, out);
     half_period = info[phase_root] != 0;
+    return true;
+  }
+
+  // The crossing, in [t_before, t], of the minimum that penetrates at the state s of the root at
+  // t (found by a full scan there), located and switched as in track(). True if so (t, u and s
+  // are then where the orbit goes on; the root is found again after the restart if still ahead).
+  bool located_cascade(double t_before, double& t, double* u, ContactState& s, Orbit& out) {
+    tracker_.reset(s);
+    double t_cross = t;
+    std::optional<Side> first;
+    for (const Side side : kBothSides) {
+      const TrackedMinimum m = tracker_.lowest(s, side);
+      double when = t;
+      if (m.found && m.gap < -kCascadeDepth && locate_crossing(t_before, t, s, side, when) &&
+          when < t_cross) {
+        t_cross = when;
+        first = side;
+      }
+    }
+    CVodeGetDky(cvode_.memory(), first ? t_cross : t, 0, cvode_.state());
+    if (!first) return false;
+    const ContactState at = solve_state(u[0], u[1], s);
+    if (at.ok()) current_ = at;
+    if (!switch_branch(t_cross, u[0], u[1], *first, false, out)) {
+      CVodeGetDky(cvode_.memory(), t, 0, cvode_.state());
+      current_ = s;
+      return false;
+    }
+    t = t_cross;
+    ++out.located_jumps;
+    settle(t, u, out);
+    s = current_;
+    count_work(out);
+    CVodeReInit(cvode_.memory(), t, cvode_.state());
+    record(t, u, s, out);
     return true;
   }
 
@@ -794,7 +868,8 @@ class KinematicIntegrator {
   // position change at the given (ψ, q)), which can bring a third minimum into penetration on
   // either side. Such a cascade belongs to the same instant: switch again (a few rounds) until
   // no followed minimum penetrates, then the tracker starts from the settled state.
-  void settle(double t, const double* u, Orbit& out) {
+  double settle(double t, const double* u, Orbit& out) {
+    double deepest_switched = 0.0;
     for (int round = 0; round < 4; ++round) {
       tracker_.reset(current_);
       std::optional<Side> deepest;
@@ -806,9 +881,11 @@ class KinematicIntegrator {
           deepest = side;
         }
       }
-      if (!deepest || !switch_branch(t, u[0], u[1], *deepest, false, out)) return;
+      if (!deepest || !switch_branch(t, u[0], u[1], *deepest, false, out)) return deepest_switched;
+      deepest_switched = std::min(deepest_switched, gap);
     }
     tracker_.reset(current_);
+    return deepest_switched;
   }
 
   // Adds CVODE's counters (since the last (re)initialisation) to the orbit's.
