@@ -7,6 +7,7 @@
 #include <fstream>
 #include <future>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "wheelset/io/any.hpp"
@@ -168,6 +169,7 @@ ProfilePoints read_measured_profile(const Options& o, const std::string& file, P
 // Local profiles: the geometry and centred contact as given; the contact functions started.
 void start_local_stages(const Options& o, Result& res, NominalStages& stages) {
   res.local = true;
+  res.single_branch = o.single_branch;
   res.local_spec = parse_local_specification(o.local);  // validated by the CLI already
   res.geometry = local_geometry(res.local_spec);
   res.contact = local_contact(res.geometry);
@@ -250,20 +252,59 @@ void start_measured_stages(const Options& o, Result& res, NominalStages& stages)
 }
 
 // The backbone: the nonlinear oscillation (CVODE), one orbit per amplitude.
+// One orbit of the backbone. --local: where the contact leaves a domain, the message says what
+// to change; --single-branch: the orbit is run again on a domain grown (doubled) until it no
+// longer reaches its end or cannot grow (grow_extent()), and `integrator` keeps the grown one.
+Orbit local_orbit(const Result& res, LocalSpecification& spec,
+                  std::unique_ptr<KinematicIntegrator>& integrator, double amplitude,
+                  AmplitudeKind kind) {
+  Orbit orbit = integrator->orbit(amplitude, kind);
+  if (!res.local) return orbit;
+  while (res.single_branch && orbit.stop.reason == OrbitEnd::kProfileEnd &&
+         grow_extent(spec, orbit.stop.on_wheel)) {
+    integrator = std::make_unique<KinematicIntegrator>(local_geometry(spec), integrator->options());
+    orbit = integrator->orbit(amplitude, kind);
+  }
+  if (orbit.stop.reason == OrbitEnd::kProfileEnd) {
+    const bool wheel = orbit.stop.on_wheel;
+    const char* key = wheel ? "wheel_extent" : "rail_extent";
+    const double extent = wheel ? spec.wheel_extent : spec.rail_extent;
+    orbit.message +=
+        res.single_branch
+            ? fmt::format("; --single-branch grew {} to {:g} m, and it cannot grow further", key,
+                          extent)
+            : fmt::format(
+                  "; {}={:g} m: widen it (--local \"...,{}={:g}\") or follow the paper's "
+                  "model on one contact branch (--single-branch)",
+                  key, extent, key, std::min(std::ceil(extent * 150) / 100, spec.d));
+  } else if (orbit.stop.reason == OrbitEnd::kSecondContact) {
+    orbit.message +=
+        "; the local functions touch the rail a second time (their far parts are no profile): "
+        "--single-branch follows the paper's model on one branch";
+  }
+  return orbit;
+}
+
 template <class Report>
 void compute_backbone(const Options& o, Result& res, const Report& report) {
   IntegratorOptions io;
   io.relative_tolerance = o.rtol;
   io.record_trajectory = !o.out_dir.empty();
   io.global = global_check(res.wheel_noise, res.rail_noise);  // default for generated profiles
-  KinematicIntegrator integrator(res.geometry, io);
+  // --local: a second contact of the local functions ends the orbit (their far parts are no
+  // profile); --single-branch: one branch, no global check, each orbit's domains grown by
+  // local_orbit().
+  io.jumps_end_orbit = res.local && !res.single_branch;
+  io.single_branch = res.single_branch;
+  LocalSpecification spec = res.local_spec;
+  auto integrator = std::make_unique<KinematicIntegrator>(res.geometry, io);
   std::vector<std::pair<AmplitudeKind, double>> amplitudes;
   for (const double a : o.amplitudes_mm) amplitudes.emplace_back(AmplitudeKind::kLateral, a * 1e-3);
   for (const double a : o.yaw_amplitudes_rad) amplitudes.emplace_back(AmplitudeKind::kYaw, a);
   for (std::size_t i = 0; i < amplitudes.size(); ++i) {
     report("nonlinear orbits (CVODE)", i, amplitudes.size());
     const auto [kind, a] = amplitudes[i];
-    res.backbone.push_back({kind, a, integrator.orbit(a, kind)});
+    res.backbone.push_back({kind, a, local_orbit(res, spec, integrator, a, kind)});
   }
   report("nonlinear orbits (CVODE)", amplitudes.size(), amplitudes.size());
 }

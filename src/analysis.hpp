@@ -26,6 +26,7 @@ struct Options {
   std::string wheel_right_file, rail_right_file;
   double radius_right_mm = 0.0;  // 0: as --radius
   std::string local;             // --local specification (instead of the files)
+  bool single_branch = false;    // --single-branch: --local orbits on one branch, no global check
   std::string dr_table;          // evaluate a Δr table alone
   std::string out_dir;           // --out: results.json, CSV tables, plots
   double gauge_mm = 1435.0;
@@ -105,6 +106,7 @@ std::vector<std::pair<double, double>> read_poses(const std::string& file);
 
 struct Result {
   bool local = false;
+  bool single_branch = false;  // --single-branch (local profiles): the paper's one-branch model
   // Different left and right profiles: only the EN 15302 part (Δr with independent wheels,
   // conicity) is computed, and the centred contact of each side; the exact 3D kinematics of the
   // paper assume a symmetric pair.

@@ -94,7 +94,8 @@ OptionHandles define_options(CLI::App& app, Options& o) {
       "--local: SI units (m, 1/m, ...); c_w(chi) = h chi + c2w chi^2/2 + c3w chi^3/6 + c4w "
       "chi^4/24,\n"
       "chi and gamma outward, wheel radius r - c_w(chi); rw=R / rr=R: circular arcs of signed\n"
-      "radius R [m] (R < 0 curved like a rail crown, c'' < 0); rail=knife: a knife-edge rail.\n"
+      "radius R [m] (R < 0 curved like a rail crown, c'' < 0); rail=knife: a knife-edge rail;\n"
+      "wheel_extent=E, rail_extent=E: the domains |chi|, |gamma| <= E [m] (0.05, 0.03).\n"
       "Exit codes: 0 done, 1 input or computation failure, 2 usage error.");
   auto* wheel_option = app.add_option("--profile,-w", o.wheel_file,
                                       "wheel profile file (CSV s_mm,F_mm; .prw; .whl)");
@@ -116,6 +117,11 @@ OptionHandles define_options(CLI::App& app, Options& o) {
   auto* dr_option = app.add_option(
       "--dr-table", o.dr_table,
       "evaluate a delta-r table alone: two columns y, delta r in mm (y > 0 toward the right rail)");
+  auto* single_branch_option = app.add_flag(
+      "--single-branch", o.single_branch,
+      "with --local: the paper's model, orbits on one contact branch of the local functions (no "
+      "global check; the domains grow as an orbit needs)");
+  single_branch_option->needs(local_option);
   wheel_option->excludes(dr_option)->excludes(local_option);
   rail_option->excludes(dr_option)->excludes(local_option);
   local_option->excludes(dr_option);

@@ -2,17 +2,16 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
 #include <string_view>
+#include <utility>
 
 namespace wheelset::cli {
 namespace {
 
-// Local coordinate ranges of the local profiles [m]: wide enough for lateral amplitudes of
-// tens of millimetres, narrow enough that a quartic stays a plausible profile.
-constexpr double kWheelHalfWidth = 0.05, kRailHalfWidth = 0.03;
 // A knife edge: a crown of radius 1 µm, defined on ±0.4 µm around the contact.
 constexpr double kKnifeRadius = 1e-6, kKnifeHalfWidth = 4e-7;
 
@@ -78,7 +77,9 @@ LocalSpecification parse_local_specification(const std::string& text) {
                                                   {"rw", &spec.wheel_radius},
                                                   {"wheel_radius", &spec.wheel_radius},
                                                   {"rr", &spec.rail_radius},
-                                                  {"rail_radius", &spec.rail_radius}};
+                                                  {"rail_radius", &spec.rail_radius},
+                                                  {"wheel_extent", &spec.wheel_extent},
+                                                  {"rail_extent", &spec.rail_extent}};
   for (const auto& [key, value] : values) {
     if (key == "rail") {
       if (value != "knife")
@@ -93,7 +94,7 @@ LocalSpecification parse_local_specification(const std::string& text) {
     if (target == numbers.end())
       throw std::invalid_argument(fmt::format(
           "--local: unknown key '{}' (known: r, d, h, c2w, c3w, c4w, c2r, c3r, c4r, rw, rr, "
-          "rail=knife)",
+          "rail=knife, wheel_extent, rail_extent)",
           key));
     *target->second = parse_number(key, value);
   }
@@ -133,6 +134,19 @@ LocalSpecification parse_local_specification(const std::string& text) {
         fmt::format("--local: rail arc radius {} m is below 1 mm (signed radius in m: rr=-0.3; "
                     "rail=knife for a knife edge)",
                     spec.rail_radius));
+  for (const auto& [key, extent] :
+       {std::pair<const char*, double>{"wheel_extent", spec.wheel_extent},
+        std::pair<const char*, double>{"rail_extent", spec.rail_extent}})
+    if (!(extent >= 1e-3 && extent <= spec.d))
+      throw std::invalid_argument(fmt::format(
+          "--local: {}={} m is not a half-width of the local domain (1 mm ... d; SI units: "
+          "{}={})",
+          key, extent, key,
+          key == std::string_view("wheel_extent") ? LocalSpecification::kDefaultWheelExtent
+                                                  : LocalSpecification::kDefaultRailExtent));
+  if (spec.knife_edge && values.count("rail_extent"))
+    throw std::invalid_argument(
+        "--local: rail_extent does not apply to rail=knife (the edge is a 1 um crown)");
   return spec;
 }
 
@@ -150,16 +164,31 @@ std::string LocalSpecification::rail_description() const {
 
 ContactGeometry local_geometry(const LocalSpecification& s) {
   const ProfileCurve wheel =
-      s.wheel_radius != 0
-          ? arc_curve(s.h, s.wheel_radius, kWheelHalfWidth, "local wheel arc")
-          : ProfileCurve(TaylorPolynomial{{0.0, s.h, s.c2w, s.c3w, s.c4w}}, -kWheelHalfWidth,
-                         kWheelHalfWidth, "local wheel polynomial");
+      s.wheel_radius != 0 ? arc_curve(s.h, s.wheel_radius, s.wheel_extent, "local wheel arc")
+                          : ProfileCurve(TaylorPolynomial{{0.0, s.h, s.c2w, s.c3w, s.c4w}},
+                                         -s.wheel_extent, s.wheel_extent, "local wheel polynomial");
   const ProfileCurve rail =
       s.knife_edge         ? arc_curve(s.h, -kKnifeRadius, kKnifeHalfWidth, "knife-edge rail")
-      : s.rail_radius != 0 ? arc_curve(s.h, s.rail_radius, kRailHalfWidth, "local rail arc")
+      : s.rail_radius != 0 ? arc_curve(s.h, s.rail_radius, s.rail_extent, "local rail arc")
                            : ProfileCurve(TaylorPolynomial{{0.0, s.h, s.c2r, s.c3r, s.c4r}},
-                                          -kRailHalfWidth, kRailHalfWidth, "local rail polynomial");
+                                          -s.rail_extent, s.rail_extent, "local rail polynomial");
   return ContactGeometry::local(s.r, s.d, wheel, rail);
+}
+
+bool grow_extent(LocalSpecification& spec, bool wheel) {
+  if (!wheel && spec.knife_edge) return false;
+  double& extent = wheel ? spec.wheel_extent : spec.rail_extent;
+  const auto domain = [&] {
+    const ContactGeometry g = local_geometry(spec);
+    const LocalProfile& p = wheel ? g.wheel[0] : g.rail[0];
+    return std::pair<double, double>{p.lower(), p.upper()};
+  };
+  const auto before = domain();
+  const double old = extent;
+  extent = std::min(2 * extent, spec.d);
+  if (extent > old && domain() != before) return true;
+  extent = old;
+  return false;
 }
 
 }  // namespace wheelset::cli

@@ -13,6 +13,13 @@
 //   rail_radius=R (or rr=R)   the rail head is such an arc (a crown of radius 0.3 m: rr=-0.3);
 //   rail=knife                a knife-edge rail (a crown of radius 1 µm: the contact stays on
 //                             the edge, Klingel's setting).
+// The domains of the local functions:
+//   wheel_extent=E            χ in [−E, E] (0.05 m; an arc: where it is a graph, at most that)
+//   rail_extent=E             γ in [−E, E] (0.03 m; not for rail=knife, whose edge is ±0.4 µm)
+// With the global check (the default) an orbit ends where its contact leaves a domain or where
+// the local functions touch a second time (KinematicIntegrator's jumps_end_orbit); with
+// --single-branch (the paper's model, one branch, no global check) each orbit's domains grow as
+// it needs (grow_extent()).
 #pragma once
 
 #include <string>
@@ -28,7 +35,14 @@ struct LocalSpecification {
   double wheel_radius = 0.0;  // ≠ 0: the wheel is a circular arc of this signed radius [m]
   double rail_radius = 0.0;   // ≠ 0: the rail is a circular arc of this signed radius [m]
   bool knife_edge = false;    // the rail is a knife edge
-  std::string text;           // as given
+  double wheel_extent = kDefaultWheelExtent;  // [m] χ in [−wheel_extent, wheel_extent]
+  double rail_extent = kDefaultRailExtent;    // [m] γ in [−rail_extent, rail_extent]
+  std::string text;                           // as given
+
+  // Local coordinate ranges of the local profiles [m] unless given: wide enough for lateral
+  // amplitudes of about 20 mm (P1 of the paper to a yaw amplitude of 0.01 rad), narrow enough
+  // that the far parts of the quartics do not touch.
+  static constexpr double kDefaultWheelExtent = 0.05, kDefaultRailExtent = 0.03;
 
   std::string wheel_description() const;
   std::string rail_description() const;
@@ -40,5 +54,10 @@ LocalSpecification parse_local_specification(const std::string& text);
 
 // The contact geometry of the specification (both sides alike).
 ContactGeometry local_geometry(const LocalSpecification& spec);
+
+// Doubles the wheel's (or the rail's) extent, up to the semi-gauge d (beyond it the wheel
+// would cross the track's centre line). False if that changes nothing: already at d, a knife
+// edge, or an arc already as wide as it is a graph.
+bool grow_extent(LocalSpecification& spec, bool wheel);
 
 }  // namespace wheelset::cli

@@ -67,11 +67,27 @@ nlohmann::json profile_noise_json(const Result& res) {
   return {{"wheel", one(res.wheel_noise)}, {"rail", one(res.rail_noise)}};
 }
 
+// How the orbits of local profiles treat the branches of the contact.
+std::string local_model(const Result& res) {
+  return res.single_branch
+             ? "local model, single contact branch (--single-branch, the paper's): no global "
+               "check, each orbit's domains grown as it needs"
+             : "local model, global check on: an orbit ends where its contact leaves a domain or "
+               "a second contact appears";
+}
+
 void print_setup(const Options& o, const Result& res) {
   if (res.local) {
     fmt::print("local profiles (the paper's setting, --local \"{}\")\n", res.local_spec.text);
-    fmt::print("  wheel  {}\n  rail   {}\n\n", res.local_spec.wheel_description(),
-               res.local_spec.rail_description());
+    const auto& spec = res.local_spec;
+    fmt::print("  wheel  {}, |chi| <= {:g} mm (wheel_extent={:g})\n", spec.wheel_description(),
+               spec.wheel_extent * 1e3, spec.wheel_extent);
+    if (spec.knife_edge)
+      fmt::print("  rail   {}\n", spec.rail_description());
+    else
+      fmt::print("  rail   {}, |gamma| <= {:g} mm (rail_extent={:g})\n", spec.rail_description(),
+                 spec.rail_extent * 1e3, spec.rail_extent);
+    fmt::print("  model  {}\n\n", local_model(res));
     return;
   }
   const auto& s = res.track->setup();
@@ -374,6 +390,8 @@ nlohmann::json backbone_json(const BackboneEntry& b) {
           {"closure_error", value(o.closure_error)},
           {"missed_jumps", o.missed_jumps},
           {"located_jumps", o.located_jumps},
+          {"wheel_reach_mm", o.wheel_reach * 1e3},
+          {"rail_reach_mm", o.rail_reach * 1e3},
           {"jumps", jumps_on_orbit}};
 }
 
@@ -542,8 +560,10 @@ void print_contact_functions(const Result& res) {
 
 // print_text, nonlinear section: one row per orbit of the backbone (CVODE).
 void print_backbone(const Result& res) {
-  fmt::print("\nNonlinear kinematic oscillation (CVODE, rtol {:.0e}, through the contact jumps)\n",
-             res.rtol);
+  fmt::print("\nNonlinear kinematic oscillation (CVODE, rtol {:.0e}, {})\n", res.rtol,
+             res.single_branch ? "local model, single contact branch"
+             : res.local       ? "local model, global check on"
+                               : "through the contact jumps");
   // The amplitude as given: lateral [mm], or yaw [mrad] (a column only when yaw ones are given).
   const bool any_yaw = std::any_of(res.backbone.begin(), res.backbone.end(),
                                    [](const auto& b) { return b.kind == AmplitudeKind::kYaw; });
@@ -586,10 +606,15 @@ void print_warnings(const Result& res) {
 void add_input_json(nlohmann::json& j, const Options& o, const Result& res) {
   if (res.local) {
     const auto& s = res.local_spec;
-    j["input"] = {{"local", s.text},
-                  {"wheel", s.wheel_description()},
-                  {"rail", s.rail_description()},
-                  {"rtol", res.rtol}};
+    j["input"] = {
+        {"local", s.text},
+        {"wheel", s.wheel_description()},
+        {"rail", s.rail_description()},
+        {"wheel_extent_m", s.wheel_extent},
+        {"rail_extent_m", s.knife_edge ? nlohmann::json(nullptr) : nlohmann::json(s.rail_extent)},
+        {"single_branch", res.single_branch},
+        {"model", local_model(res)},
+        {"rtol", res.rtol}};
   } else {
     const auto& s = res.track->setup();
     j["input"] = {{"wheel_file", o.wheel_file},

@@ -42,6 +42,14 @@
 // Orbit start: lateral amplitude A → (ψ = 0, y = A) (a turning point of y and ϑ); yaw amplitude
 // A → (ψ = A, y = 0, ϑ = 0). Wavelength L = x(T) − x(0) = ⟨ẋ⟩ T, equivalent conicity
 // tan γe = 4π² r d / L².
+//
+// Where an orbit cannot go on, it ends with ok = false and says why (Orbit::stop, Orbit::message)
+// instead of leaving it to CVODE's failure: the contact point reaches the end of a profile's
+// domain (a right-hand side that fails off the profile is how CVODE meets it; the last rejected
+// state names the profile and the side), or, with IntegratorOptions::jumps_end_orbit, a second
+// contact appears (a gap event, or a penetration the tracker finds), or, with
+// IntegratorOptions::single_branch (the paper's model: one branch of the contact, no global
+// check, no events), the branch ends in a fold.
 #pragma once
 
 #include <cvode/cvode.h>
@@ -64,6 +72,7 @@
 #include "wheelset/contact/global_check.hpp"
 #include "wheelset/contact/solver.hpp"
 #include "wheelset/contact/tracker.hpp"
+#include "wheelset/detail/format.hpp"
 #include "wheelset/error.hpp"
 #include "wheelset/motion/detail/cvode_workspace.hpp"
 #include "wheelset/motion/detail/lu_solve.hpp"
@@ -105,6 +114,37 @@ struct IntegratorOptions {
   // whole grid after every step (the reference configuration). Read at construction.
   ContactTrackerOptions tracker;
   double start_step = 5e-5;  // [m or rad] continuation step from the centre to the start
+  // The paper's model: the contact stays on the branch it starts on (the centred one, continued
+  // to the start without the global check), with no gap or fold events (detect_jumps is then
+  // off). The orbit ends where the branch does: a fold or the end of a profile (Orbit::stop).
+  // Read at construction.
+  bool single_branch = false;
+  // With the global check on: a second contact (a competing minimum of the gap reaching zero,
+  // at the start or along the orbit) or a fold of the branch ends the orbit (ok = false,
+  // Orbit::stop) instead of a switch of the branch. For local profile functions, whose far
+  // parts are not a profile (the CLI's --local).
+  bool jumps_end_orbit = false;
+};
+
+// Why an orbit ended before it closed, where the integrator can tell (Orbit::stop).
+enum class OrbitEnd {
+  kNone,           // closed, or a failure Orbit::message describes alone
+  kProfileEnd,     // the contact point reached the end of a profile's domain
+  kSecondContact,  // a second contact appeared (IntegratorOptions::jumps_end_orbit)
+  kBranchEnd       // the contact branch ends (a fold) and the orbit may not leave it
+};
+
+struct OrbitStop {
+  OrbitEnd reason = OrbitEnd::kNone;
+  Side side = Side::kLeft;  // the side whose contact ends its branch
+  bool on_wheel = true;     // kProfileEnd: the wheel's profile ends (else the rail's)
+  bool at_start = false;    // on the way from the centred state to the orbit's start
+  double time = 0.0;        // [rad of spin]
+  double yaw = 0.0, roll = 0.0, lateral = 0.0;  // the last state on the branch (y toward +e2)
+  double chi = 0.0, gamma = 0.0;                // its contact on `side`, local coordinates [m]
+  double lower = 0.0, upper = 0.0;  // kProfileEnd: the domain of that profile, local [m]
+  double competing_chi = 0.0;       // kSecondContact: where the wheel touches again [m]
+  double competing_gap = 0.0;       // kSecondContact: its gap there (≤ 0: touching) [m]
 };
 
 struct OrbitSample {
@@ -146,6 +186,10 @@ struct Orbit {
   // interpolant and switched there: as exact as an event (see track()).
   int located_jumps = 0;
   int missed_jumps = 0;  // penetrations that could not be located inside the step (should be 0)
+  OrbitStop stop;        // why it ended without closing (reason kNone if it closed)
+  // The largest |χ| and |γ| of the contact points along the orbit (both sides) [m]: how much
+  // of the profiles' domains it used.
+  double wheel_reach = 0.0, rail_reach = 0.0;
 };
 
 struct BackbonePoint {
@@ -164,6 +208,7 @@ class KinematicIntegrator {
         tracker_(solver_.geometry(), options_.global, options_.tracker),
         tolerance_(solver_options.tolerance),
         cvode_(3, &KinematicIntegrator::rhs, this) {
+    if (options_.single_branch) options_.detect_jumps = false;  // one branch: no events
     void* mem = cvode_.memory();
     cvode_.check(CVodeSetErrHandlerFn(mem, &KinematicIntegrator::error_handler, this),
                  "CVodeSetErrHandlerFn");
@@ -197,13 +242,56 @@ class KinematicIntegrator {
   Orbit orbit(double amplitude, AmplitudeKind kind = AmplitudeKind::kLateral, int periods = 1) {
     Orbit out;
     out.periods = periods;
-    const ContactState start = start_state(amplitude, kind);
+    OrbitStop stop;
+    const ContactState start = continue_to_start(amplitude, kind, &stop);
+    if (stop.reason != OrbitEnd::kNone) {
+      out.stop = stop;
+      out.message = describe(stop) + " before the orbit's start";
+      return out;
+    }
     if (!start.ok()) {
       out.message = "no contact at the start (" + std::string(to_string(start.status)) + ")";
       return out;
     }
     run(start, kind == AmplitudeKind::kLateral ? 0 : 1, periods, out);
     return out;
+  }
+
+  // The reason of `stop` in words: which side, where on which profile, the lateral position.
+  std::string describe(const OrbitStop& stop) const {
+    using detail::format_approx;
+    using detail::format_mm;
+    const std::string side = to_string(stop.side);
+    const std::string where =
+        " at a lateral displacement of " + format_mm(std::abs(stop.lateral)) + " mm" +
+        (stop.lateral == 0.0 ? ""
+         : stop.lateral > 0  ? " toward the left rail"
+                             : " toward the right rail") +
+        (!stop.at_start    ? " (t = " + format_approx(stop.time) + " rad of spin)"
+         : stop.yaw != 0.0 ? " and a yaw of " + format_approx(stop.yaw) + " rad"
+                           : "");
+    switch (stop.reason) {
+      case OrbitEnd::kProfileEnd:
+        return "the contact point on the " + side + (stop.on_wheel ? " wheel" : " rail") +
+               " reaches the end of its profile's domain, " +
+               (stop.on_wheel ? "chi = " + format_mm(stop.chi)
+                              : "gamma = " + format_mm(stop.gamma)) +
+               " mm (the domain: " + format_mm(stop.lower) + " ... " + format_mm(stop.upper) +
+               " mm)," + where;
+      case OrbitEnd::kSecondContact:
+        return "a second contact appears on the " + side +
+               " wheel at chi = " + format_mm(stop.competing_chi) + " mm (gap " +
+               format_approx(stop.competing_gap * 1e6) +
+               " um; the contact is at chi = " + format_mm(stop.chi) + " mm)," + where;
+      case OrbitEnd::kBranchEnd:
+        return "the contact branch ends on the " + side + " wheel at chi = " + format_mm(stop.chi) +
+               " mm, gamma = " + format_mm(stop.gamma) +
+               " mm (a fold: beyond it the contact equations have no solution on this branch)," +
+               where;
+      case OrbitEnd::kNone:
+        break;
+    }
+    return "the orbit ended";
   }
 
   // The backbone: one orbit per amplitude, continued in order; `progress(i, n, orbit)` after each.
@@ -243,7 +331,19 @@ class KinematicIntegrator {
   // hopped between two points (hopped_a_fold) or a record of the jump; a yaw amplitude is
   // continued in ψ at y = 0, which the tables never do. Shared: the choice of the side
   // (lowest_side) and jump_guess.
+  // With single_branch, no global check and no competing contact is tried: the branch of the
+  // centred contact is continued, and a failure is the end of that branch. With jumps_end_orbit,
+  // a penetration found by the global check is not switched to: continue_to_start() reports it.
   ContactState start_state(double amplitude, AmplitudeKind kind) const {
+    return continue_to_start(amplitude, kind, nullptr);
+  }
+
+ private:
+  // start_state(); `stop` (if given) receives why the continuation ended before the start
+  // amplitude: a second contact (jumps_end_orbit), or the end of the branch or of a profile
+  // (single_branch). Its state is then the last one on the branch.
+  ContactState continue_to_start(double amplitude, AmplitudeKind kind, OrbitStop* stop) const {
+    const bool one_branch = options_.single_branch;
     ContactState s = solver_.solve_at_lateral(0.0, 0.0);
     const double full = std::copysign(options_.start_step, amplitude);
     double at = 0.0, step = full;
@@ -254,27 +354,36 @@ class KinematicIntegrator {
     while (s.ok() && std::abs(at) < std::abs(amplitude)) {
       const double a = std::abs(amplitude - at) <= std::abs(step) ? amplitude : at + step;
       ContactState next = solve_at(a, s);
-      if (!next.ok()) {
+      if (!next.ok() && !one_branch) {
         // A fold (the branch ends) or a step too long where the contact slides fast (flange
         // root): try the nearest competing contact, else halve the step (as
         // contact_functions.hpp does).
         const auto cc = competing_contacts(solver_.geometry(), s, options_.global.fine());
         const std::optional<Side> side =
             lowest_side(cc, [](const CompetingContact& c) { return c.found && c.gap < 1e-4; });
-        if (side) next = solve_at(a, jump_guess(solver_.geometry(), s, *side, cc[index(*side)]));
-        if (!next.ok()) {
-          if (std::abs(step) < std::abs(full) * 1e-4) return next;  // give up: report the failure
-          step *= 0.5;
-          continue;
+        if (side && !options_.jumps_end_orbit)
+          next = solve_at(a, jump_guess(solver_.geometry(), s, *side, cc[index(*side)]));
+      }
+      if (!next.ok()) {
+        if (std::abs(step) < std::abs(full) * 1e-4) {  // give up: report the failure
+          if (stop && (one_branch || options_.jumps_end_orbit))
+            *stop = branch_end(s, next, 0.0, true);
+          return next;
         }
+        step *= 0.5;
+        continue;
       }
       // The global check: switch to a competing contact that would penetrate.
-      for (int round = 0; round < 4 && next.ok(); ++round) {
+      for (int round = 0; round < 4 && next.ok() && !one_branch; ++round) {
         auto cc = competing_contacts(solver_.geometry(), next, options_.global);
         const std::optional<Side> side =
             lowest_side(cc, [](const CompetingContact& c) { return c.gap < -1e-12; });
         if (!side) break;
         cc = competing_contacts(solver_.geometry(), next, options_.global.fine());
+        if (options_.jumps_end_orbit) {  // no switch: the orbit ends here
+          if (stop) *stop = second_contact(next, *side, cc[index(*side)], 0.0, true);
+          return next;
+        }
         next = solve_at(a, jump_guess(solver_.geometry(), next, *side, cc[index(*side)]));
       }
       if (!next.ok()) {
@@ -289,7 +398,65 @@ class KinematicIntegrator {
     return s;
   }
 
- private:
+  // The OrbitStop of a branch that ends at the state `last` (the last one solved on it), as the
+  // state `failed` beyond it shows: off a profile (kProfileEnd, which profile from `failed`), or
+  // a fold (kBranchEnd, the side whose circle-minimum gap curvature is the smaller at `last`).
+  OrbitStop branch_end(const ContactState& last, const ContactState& failed, double t,
+                       bool at_start) const {
+    OrbitStop stop;
+    stop.reason = OrbitEnd::kBranchEnd;
+    stop.time = t;
+    stop.at_start = at_start;
+    const auto& g = solver_.geometry();
+    bool found = false;
+    if (failed.status == ContactStatus::kOffProfile) {
+      for (const Side side : kBothSides) {
+        const LocalProfile& w = g.wheel[index(side)];
+        const LocalProfile& rl = g.rail[index(side)];
+        const bool wheel_off = !(failed.chi(side) >= w.lower() && failed.chi(side) <= w.upper());
+        const bool rail_off =
+            !(failed.gamma(side) >= rl.lower() && failed.gamma(side) <= rl.upper());
+        if (!wheel_off && !rail_off) continue;
+        stop.reason = OrbitEnd::kProfileEnd;
+        stop.side = side;
+        stop.on_wheel = wheel_off;
+        stop.lower = wheel_off ? w.lower() : rl.lower();
+        stop.upper = wheel_off ? w.upper() : rl.upper();
+        found = true;
+        break;
+      }
+    }
+    if (!found)
+      stop.side =
+          tracker_.fold_function(last, Side::kLeft) <= tracker_.fold_function(last, Side::kRight)
+              ? Side::kLeft
+              : Side::kRight;
+    stop.yaw = last.yaw;
+    stop.roll = last.roll;
+    stop.lateral = last.lateral();
+    stop.chi = last.chi(stop.side);
+    stop.gamma = last.gamma(stop.side);
+    return stop;
+  }
+
+  // The OrbitStop of a second contact of `side` at the state s (jumps_end_orbit).
+  static OrbitStop second_contact(const ContactState& s, Side side, const CompetingContact& c,
+                                  double t, bool at_start) {
+    OrbitStop stop;
+    stop.reason = OrbitEnd::kSecondContact;
+    stop.side = side;
+    stop.at_start = at_start;
+    stop.time = t;
+    stop.yaw = s.yaw;
+    stop.roll = s.roll;
+    stop.lateral = s.lateral();
+    stop.chi = s.chi(side);
+    stop.gamma = s.gamma(side);
+    stop.competing_chi = c.chi;
+    stop.competing_gap = c.gap;
+    return stop;
+  }
+
   friend struct detail::KinematicIntegratorAccess;  // the test hooks below
 
   // Test hooks (motion/detail/integrator_access.hpp, for the tests and benchmarks only): the
@@ -392,13 +559,15 @@ class KinematicIntegrator {
   }
   bool usable(const ContactState& s) const { return s.ok(); }
 
-  static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
+  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
     auto* self = static_cast<KinematicIntegrator*>(data);
     const double* u = N_VGetArrayPointer(y);
     double* du = N_VGetArrayPointer(ydot);
     const ContactState s = self->solve_state(u[0], u[1], self->current_);
     if (!self->usable(s)) {
       ++self->rhs_failures_;
+      self->rejected_ = s;  // what lies beyond, if CVODE cannot step past (failure_stop())
+      self->rejected_time_ = t;
       return 1;  // recoverable: CVODE retries with a smaller step
     }
     self->current_ = s;
@@ -513,6 +682,10 @@ class KinematicIntegrator {
     out.yaw_amplitude = std::max(out.yaw_amplitude, std::abs(s.yaw));
     out.roll_amplitude = std::max(out.roll_amplitude, std::abs(s.roll));
     out.lateral_amplitude = std::max(out.lateral_amplitude, std::abs(s.lateral()));
+    for (const Side side : kBothSides) {
+      out.wheel_reach = std::max(out.wheel_reach, std::abs(s.chi(side)));
+      out.rail_reach = std::max(out.rail_reach, std::abs(s.gamma(side)));
+    }
     if (!options_.record_trajectory) return;
     OrbitSample p;
     p.time = t;
@@ -549,7 +722,9 @@ class KinematicIntegrator {
       }
       const int flag = CVode(cvode_.memory(), options_.max_time, cvode_.state(), &t, CV_ONE_STEP);
       if (flag < 0) {
-        out.message = failure_message(flag, t, u);
+        out.stop = failure_stop(t);
+        out.message =
+            out.stop.reason != OrbitEnd::kNone ? describe(out.stop) : failure_message(flag, t, u);
         break;
       }
       // The root function has usually just solved this state from the same warm start.
@@ -576,6 +751,7 @@ class KinematicIntegrator {
         }
         record(t, u, s, out);
       }
+      if (s.ok()) accepted_ = s;
       t_before = t;
       if (t >= options_.max_time) {
         out.message = "no period within max_time";
@@ -589,10 +765,11 @@ class KinematicIntegrator {
   // start, exactly on the event surface of `phase_root`. False (with the message) on failure.
   bool start_orbit(const ContactState& start, int phase_root, double* u, Orbit& out) {
     out.start = start;
-    current_ = start;
+    current_ = accepted_ = start;
     root_key_[0] = std::numeric_limits<double>::quiet_NaN();
     chord_valid_ = false;
     rhs_failures_ = 0;
+    rejected_time_ = -std::numeric_limits<double>::infinity();
     last_error_.clear();
     u[0] = phase_root == kPhaseYaw ? 0.0 : start.yaw;
     u[1] = phase_root == kPhaseCoordinate ? 0.0 : coordinate_of(start);
@@ -606,6 +783,17 @@ class KinematicIntegrator {
     tracker_.options().every_step = options_.tracker.every_step;
     if (options_.detect_jumps) tracker_.reset(start);
     return true;
+  }
+
+  // Where CVODE could not step past the state at t (accepted_): the right-hand side failed
+  // beyond it (rejected_, after t). Off a profile: the contact reached the end of its domain
+  // (kProfileEnd). Otherwise, with single_branch, the branch ends there (kBranchEnd: a fold).
+  // Anything else: kNone (failure_message() says what CVODE said).
+  OrbitStop failure_stop(double t) const {
+    if (!(rejected_time_ >= t)) return {};  // the right-hand side did not fail on this step
+    const OrbitStop stop = branch_end(accepted_, rejected_, t, false);
+    if (stop.reason == OrbitEnd::kProfileEnd || options_.single_branch) return stop;
+    return {};
   }
 
   // Why CVODE stopped with `flag` < 0 at t.
@@ -635,6 +823,10 @@ class KinematicIntegrator {
       const bool gap = info[kGapEvent + index(side)] != 0,
                  fold = info[kFoldEvent + index(side)] != 0;
       if (!gap && !fold) continue;
+      if (options_.jumps_end_orbit) {
+        if (end_instead_of_switch(t, u, side, !gap, out)) return false;
+        continue;
+      }
       if (static_cast<int>(out.jumps.size()) >= options_.max_jumps ||
           !switch_branch(t, u[0], u[1], side, !gap, out)) {
         // A competing minimum touches, or the gap curvature is merely small (a nearly
@@ -674,6 +866,22 @@ class KinematicIntegrator {
     if (!penetrates[0] && !penetrates[1]) return true;  // the usual step: nothing more to do
     const ContactState end = s;
     const double t_end = t;
+    if (options_.jumps_end_orbit) {  // no switch: the orbit ends where the gap reached zero
+      const Side side = penetrates[0] ? Side::kLeft : Side::kRight;
+      double when = t_end;
+      if (locate_crossing(t_before, t_end, end, side, when)) {
+        CVodeGetDky(cvode_.memory(), when, 0, cvode_.state());
+        t = when;
+        const ContactState at = solve_state(u[0], u[1], end);
+        if (at.ok()) current_ = at;
+      } else {
+        CVodeGetDky(cvode_.memory(), t_end, 0, cvode_.state());
+        current_ = end;
+      }
+      s = current_;
+      end_at_penetration(t, u, side, out);
+      return false;
+    }
     // The earliest crossing of the sides that penetrate; the other side, if it still
     // penetrates after the switch, is found again after the next step.
     double t_cross = t_end;
@@ -790,6 +998,43 @@ class KinematicIntegrator {
     return true;
   }
 
+  // jumps_end_orbit, at a gap or fold event of `side` at (t, u): where switch_branch() would
+  // move the contact to another branch, the orbit ends instead (true, with Orbit::stop and the
+  // message). False where it would not (no distinct branch: the orbit goes on).
+  bool end_instead_of_switch(double t, const double* u, Side side, bool fold, Orbit& out) {
+    if (!switch_branch(t, u[0], u[1], side, fold, out)) return false;
+    const OrbitJump j = out.jumps.back();
+    out.jumps.pop_back();
+    OrbitStop& stop = out.stop;
+    stop.reason = fold ? OrbitEnd::kBranchEnd : OrbitEnd::kSecondContact;
+    stop.side = side;
+    stop.time = t;
+    stop.yaw = j.yaw;
+    stop.roll = j.roll;
+    stop.lateral = j.lateral;
+    stop.chi = j.from_chi;
+    stop.gamma = j.from_gamma;
+    stop.competing_chi = j.to_chi;
+    stop.competing_gap = 0.0;  // an event: the gap is zero there
+    out.message = describe(stop);
+    return true;
+  }
+
+  // jumps_end_orbit, after a step at whose end (t, u) the wheel of `side` penetrates its rail
+  // away from the contact: the orbit ends there (Orbit::stop and the message).
+  void end_at_penetration(double t, const double* u, Side side, Orbit& out) {
+    ContactState s = solve_state(u[0], u[1], current_);
+    if (!s.ok()) s = current_;
+    TrackedMinimum m = tracker_.lowest(s, side);
+    if (!m.found) {
+      const CompetingContact c =
+          competing_contacts(solver_.geometry(), s, options_.global.fine())[index(side)];
+      m = {c.found, c.chi, c.delta, c.gap};
+    }
+    out.stop = second_contact(s, side, {m.found, m.chi, m.delta, m.gap}, t, false);
+    out.message = describe(out.stop);
+  }
+
   // After a switch at (t, u): a new contact moves the wheelset (z and the roll or the lateral
   // position change at the given (ψ, q)), which can bring a third minimum into penetration on
   // either side. Such a cascade belongs to the same instant: switch again (a few rounds) until
@@ -849,6 +1094,9 @@ class KinematicIntegrator {
   bool chord_valid_ = false;
   ContactState root_state_;  // the last contact solved by the root function, at (ψ, q) =
   std::array<double, 2> root_key_{std::numeric_limits<double>::quiet_NaN(), 0.0};
+  ContactState accepted_;  // the contact at the last step CVODE accepted
+  ContactState rejected_;  // the last contact the right-hand side could not use, at
+  double rejected_time_ = -std::numeric_limits<double>::infinity();
   std::string last_error_;
 };
 
