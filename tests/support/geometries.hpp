@@ -13,11 +13,13 @@
 
 namespace wheelset::test_support {
 
-// The paper's polynomial pair P1 (model notes; the --local example of the issue).
-inline ContactGeometry paper_polynomials() {
+// The paper's polynomial pair P1 (model notes; the --local example of the issue), on
+// |χ| ≤ wheel_extent and |γ| ≤ rail_extent [m] (the defaults of --local).
+inline ContactGeometry paper_polynomials(double wheel_extent = 0.05, double rail_extent = 0.03) {
   return ContactGeometry::local(
-      0.46, 0.75, ProfileCurve(TaylorPolynomial{{0, 0.05, -1.5, 4, 30}}, -0.05, 0.05, "wheel"),
-      ProfileCurve(TaylorPolynomial{{0, 0.05, -3.5, -20, 400}}, -0.03, 0.03, "rail"));
+      0.46, 0.75,
+      ProfileCurve(TaylorPolynomial{{0, 0.05, -1.5, 4, 30}}, -wheel_extent, wheel_extent, "wheel"),
+      ProfileCurve(TaylorPolynomial{{0, 0.05, -3.5, -20, 400}}, -rail_extent, rail_extent, "rail"));
 }
 
 // A cone of conicity h on a rail crown of radius `crown` [m].
