@@ -16,6 +16,7 @@
 
 #include "../support/cli_runner.hpp"
 #include "wheelset/io/csv.hpp"
+#include "wheelset/motion/integrator.hpp"
 #include "wheelset/track/centred_contact.hpp"
 
 namespace {
@@ -375,6 +376,104 @@ TEST(CliLocal, BadSpecificationsAreUsageErrors) {
     EXPECT_TRUE(r.out.empty());
   }
   EXPECT_EQ(run_cli("--local \"r=0.46,d=0.75,h=0.05\" " + kBundled).exit_code, 2);  // both
+  for (const std::string spec :
+       {"r=0.46,d=0.75,h=0.05,wheel_extent=0", "r=0.46,d=0.75,h=0.05,rail_extent=50",
+        "r=0.46,d=0.75,h=0.05,rail=knife,rail_extent=0.01"}) {
+    const CliRun r = run_cli("--local \"" + spec + "\"");
+    EXPECT_EQ(r.exit_code, 2) << spec;
+    EXPECT_NE(r.err.find("extent"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(run_cli(kBundled + " --single-branch").exit_code, 2);  // only with --local
+}
+
+// The local model at any amplitude (issue 15): the paper's pair P1 on its default domains
+// (|chi| <= 50 mm, |gamma| <= 30 mm) closes at a yaw amplitude of 0.01 rad; at 0.02 rad the left
+// wheel's contact runs off the wheel's domain, and the row says so and what to change, not that
+// CVODE failed (tests/unit/test_integrator_local_model.cpp checks where, against the solver).
+const std::string kP1 = "r=0.46,d=0.75,h=0.05,c2w=-1.5,c3w=4,c4w=30,c2r=-3.5,c3r=-20,c4r=400";
+
+TEST(CliLocal, AnOrbitLeavingADomainSaysWhereAndWhatToChange) {
+  const auto j = run_json("--local \"" + kP1 + "\" --yaw-amplitudes 0.01,0.02");
+  ASSERT_FALSE(j.is_null());
+  EXPECT_DOUBLE_EQ(j["input"]["wheel_extent_m"].get<double>(), 0.05);
+  EXPECT_DOUBLE_EQ(j["input"]["rail_extent_m"].get<double>(), 0.03);
+  EXPECT_FALSE(j["input"]["single_branch"].get<bool>());
+  ASSERT_EQ(j["backbone"].size(), 2u);
+  const auto& inside = j["backbone"][0];
+  ASSERT_TRUE(inside["ok"].get<bool>()) << inside["message"];
+  EXPECT_LT(inside["closure_error"].get<double>(), 1e-9);
+  EXPECT_LT(inside["wheel_reach_mm"].get<double>(), 50.0);
+  const auto& outside = j["backbone"][1];
+  EXPECT_FALSE(outside["ok"].get<bool>());
+  const std::string message = outside["message"];
+  for (const char* part : {"left wheel", "chi = -50 mm", "lateral displacement",
+                           "wheel_extent=0.05", "wheel_extent=0.08", "--single-branch"})
+    EXPECT_NE(message.find(part), std::string::npos) << part << " in: " << message;
+  EXPECT_EQ(message.find("CVODE"), std::string::npos) << message;
+  EXPECT_EQ(message.find("convergence"), std::string::npos) << message;
+  EXPECT_TRUE(outside["frequency"].is_null());
+
+  // Given extents are reported (text and JSON) and used: on 80/50 mm the contact leaves at 80 mm.
+  const auto w = run_json("--local \"" + kP1 +
+                          ",wheel_extent=0.08,rail_extent=0.05\" "
+                          "--amplitudes 1 --yaw-amplitudes 0.02");
+  ASSERT_FALSE(w.is_null());
+  EXPECT_DOUBLE_EQ(w["input"]["wheel_extent_m"].get<double>(), 0.08);
+  EXPECT_DOUBLE_EQ(w["input"]["rail_extent_m"].get<double>(), 0.05);
+  const std::string wider = w["backbone"][1]["message"];
+  EXPECT_NE(wider.find("chi = -80 mm"), std::string::npos) << wider;
+  EXPECT_NE(wider.find("wheel_extent=0.12"), std::string::npos) << wider;
+  const CliRun text = run_cli("--local \"" + kP1 + ",wheel_extent=0.08\" --amplitudes 1");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("|chi| <= 80 mm (wheel_extent=0.08)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("|gamma| <= 30 mm (rail_extent=0.03)"), std::string::npos);
+  EXPECT_NE(text.out.find("global check on"), std::string::npos);
+}
+
+TEST(CliLocal, SingleBranchIsThePapersModel) {
+  // --single-branch: one branch, no global check, the domains grown as each orbit needs. P1
+  // closes at 0.02 rad with its contact at |chi| ~ 88 mm, and its period is the one of the
+  // library's single-branch integrator on domains wider than the orbit needs (so the growth
+  // changes nothing but the reach; the unit test checks that orbit against an RK4). At 0.03 rad
+  // the branch folds before the orbit's lateral turning point: the row says so.
+  const auto j =
+      run_json("--local \"" + kP1 + "\" --single-branch --yaw-amplitudes 0.01,0.02,0.03");
+  ASSERT_FALSE(j.is_null());
+  EXPECT_TRUE(j["input"]["single_branch"].get<bool>());
+  EXPECT_NE(j["input"]["model"].get<std::string>().find("single contact branch"),
+            std::string::npos);
+  ASSERT_EQ(j["backbone"].size(), 3u);
+  wheelset::IntegratorOptions options;
+  options.single_branch = true;
+  options.record_trajectory = false;
+  wheelset::KinematicIntegrator wide(
+      wheelset::ContactGeometry::local(
+          0.46, 0.75,
+          wheelset::ProfileCurve(wheelset::TaylorPolynomial{{0, 0.05, -1.5, 4, 30}}, -0.3, 0.3,
+                                 "wheel"),
+          wheelset::ProfileCurve(wheelset::TaylorPolynomial{{0, 0.05, -3.5, -20, 400}}, -0.3, 0.3,
+                                 "rail")),
+      options);
+  for (int i = 0; i < 2; ++i) {
+    const auto& b = j["backbone"][i];
+    ASSERT_TRUE(b["ok"].get<bool>()) << b["message"];
+    EXPECT_LT(b["closure_error"].get<double>(), 1e-9);
+    const double a = b["yaw_amplitude_rad"].get<double>();
+    const wheelset::Orbit o = wide.orbit(a, wheelset::AmplitudeKind::kYaw);
+    ASSERT_TRUE(o.ok) << o.message;
+    EXPECT_NEAR(b["period_rad"].get<double>(), o.period, 1e-12 * o.period);
+    EXPECT_NEAR(b["wavelength_m"].get<double>(), o.wavelength, 1e-12 * o.wavelength);
+  }
+  EXPECT_GT(j["backbone"][1]["wheel_reach_mm"].get<double>(), 50.0);
+  const auto& folded = j["backbone"][2];
+  EXPECT_FALSE(folded["ok"].get<bool>());
+  const std::string message = folded["message"];
+  EXPECT_NE(message.find("fold"), std::string::npos) << message;
+  EXPECT_EQ(message.find("CVODE"), std::string::npos) << message;
+
+  const CliRun text = run_cli("--local \"" + kP1 + "\" --single-branch --yaw-amplitudes 0.02");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("local model, single contact branch"), std::string::npos) << text.out;
 }
 
 // ---------------------------------------------------------------------------------------------
