@@ -340,8 +340,8 @@ class KinematicIntegrator {
 
  private:
   // start_state(); `stop` (if given) receives why the continuation ended before the start
-  // amplitude: a second contact (jumps_end_orbit), or the end of the branch or of a profile
-  // (single_branch). Its state is then the last one on the branch.
+  // amplitude: the end of a profile, a second contact (jumps_end_orbit), or the end of the
+  // branch (single_branch, jumps_end_orbit). Its state is then the last one on the branch.
   ContactState continue_to_start(double amplitude, AmplitudeKind kind, OrbitStop* stop) const {
     const bool one_branch = options_.single_branch;
     ContactState s = solver_.solve_at_lateral(0.0, 0.0);
@@ -366,8 +366,10 @@ class KinematicIntegrator {
       }
       if (!next.ok()) {
         if (std::abs(step) < std::abs(full) * 1e-4) {  // give up: report the failure
-          if (stop && (one_branch || options_.jumps_end_orbit))
-            *stop = branch_end(s, next, 0.0, true);
+          const OrbitStop end = branch_end(s, next, 0.0, true);
+          if (stop &&
+              (end.reason == OrbitEnd::kProfileEnd || one_branch || options_.jumps_end_orbit))
+            *stop = end;
           return next;
         }
         step *= 0.5;

@@ -199,9 +199,10 @@ inline Rates<double> cubic_model_rates(const TaylorCoefficients& t, double yaw, 
 // bisection to 1e-6 relative.
 
 enum class ValidityLimit {
-  kAccuracy,     // the cubic model's rates depart by `tolerance` from the exact ones
-  kContactJump,  // a contact point jumps (two-point contact) before that
-  kSolverFailed  // the contact solver fails (off profile, not a minimum) before that
+  kAccuracy,      // the cubic model's rates depart by `tolerance` from the exact ones
+  kContactJump,   // a contact point jumps (two-point contact) before that
+  kSolverFailed,  // the contact solver fails (not a minimum, no convergence) before that
+  kProfileEnd     // the contact reaches the end of a profile's domain before that
 };
 
 struct ValidityOptions {
@@ -238,7 +239,8 @@ inline bool orbit_departure(const ContactSolver& solver, const TaylorCoefficient
     const double psi = A * std::cos(tau), theta = theta_amp * std::sin(tau);
     Rates<double> exact{};
     if (!exact_rates(solver, psi, theta, state, exact)) {
-      reason = ValidityLimit::kSolverFailed;
+      reason = state.status == ContactStatus::kOffProfile ? ValidityLimit::kProfileEnd
+                                                          : ValidityLimit::kSolverFailed;
       return false;
     }
     if (o.check_jumps) {
@@ -306,6 +308,7 @@ inline ValidityRadius validity_radius(const ContactGeometry& g, const TaylorCoef
   out.warning = out.lateral < o.warn_below;
   const char* why = limit == ValidityLimit::kAccuracy      ? "1 % departure of the rates"
                     : limit == ValidityLimit::kContactJump ? "a contact-point jump"
+                    : limit == ValidityLimit::kProfileEnd  ? "the end of a profile's domain"
                                                            : "the contact solver failing";
   out.message = bracketed ? std::string("limited by ") + why
                           : "no limit found up to the search bound of " +
