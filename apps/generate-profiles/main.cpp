@@ -37,11 +37,14 @@ namespace {
 namespace standard = wheelset::standard;
 
 const char* const kUsage =
-    "usage: wheelset-profiles [--out DIR] [--rail-layout 10.5|10.228]\n"
+    "usage: wheelset-profiles [--out DIR] [--rail-layout 10.5|10.228] [--with-breaks]\n"
     "  --out DIR            output directory (default: profiles); created if missing\n"
     "  --rail-layout L      60E1 crown layout of UIC60.csv: R300/R80 junction at +-10.5 mm\n"
     "                       (default; EN 15302 rail A, Manchester benchmark) or +-10.228 mm\n"
-    "                       (EN 13674-1:2017 transcription). UIC60_10228.csv always has 10.228.\n";
+    "                       (EN 13674-1:2017 transcription). UIC60_10228.csv always has 10.228.\n"
+    "  --with-breaks        S1002, 60E1 and 54E1 with their curvature breaks too (as 60E2 has\n"
+    "                       them): a spline of the points is split there (issue 15; the bundled\n"
+    "                       files are still written without them).\n";
 
 std::string junction_list(const standard::AnalyticProfile& p) {
   std::ostringstream out;
@@ -69,13 +72,16 @@ const std::string kRailColumns =
     "Columns: y_mm = lateral, positive toward the field side (gauge side at negative y); z_mm = "
     "vertical, up; origin on the rail's axis at the top of the head. Units mm.";
 
+bool g_with_breaks = false;  // --with-breaks: S1002, 60E1 and 54E1 with their breaks
+
 void write_wheel(const std::filesystem::path& file, const standard::AnalyticProfile& p,
                  const std::string& what, const std::string& definition,
-                 std::vector<std::string> notes = {}) {
+                 std::vector<std::string> notes = {}, bool with_breaks = false) {
   std::vector<std::string> comments{
       what, "Definition: " + definition, kGenerated, kWheelColumns, kSampling, junction_list(p)};
+  if (with_breaks) comments.push_back(kBreaks);
   comments.insert(comments.end(), notes.begin(), notes.end());
-  wheelset::write_profile_csv(file, p.sample(1e-4), comments, "s_mm", "F_mm");
+  wheelset::write_profile_csv(file, p.sample(1e-4, with_breaks), comments, "s_mm", "F_mm");
   std::printf("wrote %s\n", file.string().c_str());
 }
 
@@ -143,7 +149,8 @@ void write_60e1(const std::filesystem::path& file, standard::Rail60E1::Layout la
              "z = -20 mm; centres from tangency at the given junctions; head width 72.0 mm at the "
              "R13/flank tangency",
              "Un-inclined rail: apply the track's rail inclination (e.g. 1:40 or 1:20) when "
-             "placing it.");
+             "placing it.",
+             kRailColumns, g_with_breaks);
 }
 
 int run(int argc, char** argv) {
@@ -159,7 +166,9 @@ int run(int argc, char** argv) {
       std::fprintf(stderr, "wheelset-profiles: %s needs a value\n%s", arg.c_str(), kUsage);
       return 2;
     }
-    if (arg == "--out") {
+    if (arg == "--with-breaks") {
+      g_with_breaks = true;
+    } else if (arg == "--out") {
       out = argv[++i];
     } else if (arg == "--rail-layout") {
       const std::string value = argv[++i];
@@ -192,7 +201,7 @@ int run(int argc, char** argv) {
               "-70 <= s <= 60 mm",
               "EN 13715 / UIC 510-2 S1002, sections A-H with the published coefficients; the two "
               "published value jumps smoothed by C4 blends (see the notes)",
-              s1002_notes(s1002));
+              s1002_notes(s1002), g_with_breaks);
   write_60e1(out / "UIC60.csv", layout);
   write_60e1(out / "UIC60_10228.csv", standard::Rail60E1::Layout::kJunction10_228);
   write_rail(out / "UIC54.csv", standard::Rail54E1(),
@@ -201,7 +210,8 @@ int run(int argc, char** argv) {
              "EN 13674-1 54E1: arcs R300 (centre (0, -300)), R80, R13 and the 1:20 flank down to "
              "z = -20 mm; centres from tangency at the given junctions; head width 70.0 mm",
              "Un-inclined rail: apply the track's rail inclination (e.g. 1:40 or 1:20) when "
-             "placing it.");
+             "placing it.",
+             kRailColumns, g_with_breaks);
   write_rail(out / "60E2.csv", standard::Rail60E2(),
              "60E2 rail head profile, EN 13674-1:2017: crown R200 to +-11.889 mm, R70 to "
              "+-24.4565 mm, R16 to +-35.387 mm, R8",

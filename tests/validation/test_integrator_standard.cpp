@@ -9,9 +9,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "wheelset/io/csv.hpp"
 #include "wheelset/motion/integrator.hpp"
+#include "wheelset/profile/standard.hpp"
 #include "wheelset/track/centred_contact.hpp"
 
 // One namespace per file: the folder is compiled as one unity translation unit.
@@ -259,6 +262,50 @@ TEST(IntegratorStandard, S1002NarrowFlangeFaceValleysAreFoundByTheEvents) {
     EXPECT_GT(check.checked, o.trajectory.size() / 6) << a_mm;
     std::printf("  %.2f mm: %zu jumps, closure %.1e, lowest competing gap %.1e m (%zu states)\n",
                 a_mm, o.jumps.size(), o.closure_error, check.worst, check.checked);
+  }
+}
+
+// S1002 on 60E1 sampled from their definitions with their breaks (the splines split at the
+// curvature jumps, as the bundled files will be: issue 15), at 1:40 and 1:20. Every jump must be
+// an event or a crossing located inside its step (missed_jumps = 0), and the orbit must close to
+// 1e-9 at rtol 1e-11 (the closure follows the tolerance: 1e-9 at 1e-10 for the largest
+// amplitudes). The amplitudes include the three cases that failed before: 6.3 mm at 1:40 (the
+// contact solve slid to another minimum of the conformal flange-root valley inside a step), 7.05
+// and 9.05 mm at 1:20 (a minimum born inside a step under the one whose root fired: switched
+// late at the root, closure 1e-5) and 12.3 mm at 1:20 (grid points over the rail's end not
+// re-evaluated: a penetration found after the step). Independent check: the whole-wheel global
+// check at every fifth recorded state finds no competing contact below -1e-9 m.
+ContactGeometry s1002_60e1_with_breaks(double inclination) {
+  TrackSetup setup;
+  setup.rail_inclination = inclination;
+  const Track track(ProfileCurve::from_points(standard::S1002Wheel().sample(1e-4, true)),
+                    ProfileCurve::from_points(standard::Rail60E1().sample(1e-4, true)), setup);
+  return symmetric_geometry(find_centred_contact(track));
+}
+
+TEST(IntegratorStandard, ProfilesWithBreaksEveryJumpAnEvent) {
+  IntegratorOptions options;
+  options.relative_tolerance = 1e-11;
+  struct Case {
+    double inclination;
+    std::vector<double> amplitudes_mm;
+  };
+  for (const Case& c : {Case{1.0 / 40, {0.05, 1.0, 4.0, 6.3, 6.55, 8.3, 12.5}},
+                        Case{1.0 / 20, {0.5, 3.0, 7.05, 9.05, 12.3}}}) {
+    KinematicIntegrator it(s1002_60e1_with_breaks(c.inclination), options);
+    for (const double a_mm : c.amplitudes_mm) {
+      SCOPED_TRACE(std::to_string(a_mm) + " mm at 1:" + std::to_string(1 / c.inclination));
+      const Orbit o = it.orbit(a_mm * 1e-3);
+      ASSERT_TRUE(o.ok) << o.message;
+      EXPECT_EQ(o.missed_jumps, 0);
+      EXPECT_LT(o.closure_error, 1e-9);
+      EXPECT_EQ(o.jumps.size() % 2, 0u);  // a symmetric orbit jumps alike on both sides
+      const GlobalCheckResult check = lowest_competing_gap(it, o, GlobalCheckOptions{}, 5);
+      EXPECT_GT(check.worst, -1e-9);
+      std::printf("  1:%.0f %5.2f mm: %2zu jumps (%d located), closure %.1e, lowest gap %.1e m\n",
+                  1 / c.inclination, a_mm, o.jumps.size(), o.located_jumps, o.closure_error,
+                  check.worst);
+    }
   }
 }
 

@@ -573,8 +573,17 @@ class KinematicIntegrator {
     double h = 0.0;
     CVodeGetCurrentStep(cvode_.memory(), &h);
     const double allowed = std::max(kBranchJump, 10 * chi_rate_ * std::abs(h));
-    for (const Side side : kBothSides)
-      if (std::abs(s.chi(side) - current_.chi(side)) > allowed) return true;
+    for (const Side side : kBothSides) {
+      if (!(std::abs(s.chi(side) - current_.chi(side)) > allowed)) continue;
+      // Left only if the followed minimum still exists next to where it was (a fast slide of
+      // the contact along its own branch, or the end of the branch at a fold, polishes onto the
+      // new contact or finds nothing).
+      const TrackedMinimum m = tracker_.polish(s, side, current_.chi(side), current_.delta(side));
+      if (m.found && std::abs(m.chi - current_.chi(side)) < kBranchJump &&
+          std::abs(m.chi - s.chi(side)) >= options_.global.exclusion)
+        return true;
+      if (std::abs(s.chi(side) - current_.chi(side)) > kFarJump) return true;
+    }
     return false;
   }
 
@@ -583,8 +592,10 @@ class KinematicIntegrator {
     const double* u = N_VGetArrayPointer(y);
     double* du = N_VGetArrayPointer(ydot);
     const ContactState s = self->solve_state(u[0], u[1], self->current_);
-    if (!self->usable(s) || self->left_branch(s)) {
+    const bool left = self->usable(s) && self->left_branch(s);
+    if (!self->usable(s) || left) {
       ++self->rhs_failures_;
+      self->rejected_left_branch_ = left;
       self->rejected_ = s;  // what lies beyond, if CVODE cannot step past (failure_stop())
       self->rejected_time_ = t;
       return 1;  // recoverable: CVODE retries with a smaller step
@@ -679,6 +690,9 @@ class KinematicIntegrator {
   // [m] A contact point that moves this far in one trial step has left its branch (the grid
   // step of the tracker's scan: a continuous branch moves far less between the steps).
   static constexpr double kBranchJump = 1e-3;
+  // [m] Farther than this in one trial step, a solve has left the branch whatever the polish
+  // from the old point finds (the flat flange-root valley of S1002 on 60E1: 4 mm).
+  static constexpr double kFarJump = 3e-3;
 
   // At a fold of `side` (the contact's minimum merges with a maximum and vanishes) with no
   // distinct target further away: the gap falls away from the fold point on one side of it.
@@ -746,6 +760,7 @@ class KinematicIntegrator {
         break;
       }
       const int flag = CVode(cvode_.memory(), options_.max_time, cvode_.state(), &t, CV_ONE_STEP);
+      if (flag < 0 && fold_at_branch_end(t, u, out)) continue;
       if (flag < 0) {
         out.stop = failure_stop(t);
         out.message =
@@ -801,6 +816,8 @@ class KinematicIntegrator {
     chord_valid_ = false;
     rhs_failures_ = 0;
     rejected_time_ = -std::numeric_limits<double>::infinity();
+    rejected_left_branch_ = false;
+    branch_end_folds_ = 0;
     last_error_.clear();
     u[0] = phase_root == kPhaseYaw ? 0.0 : start.yaw;
     u[1] = phase_root == kPhaseCoordinate ? 0.0 : coordinate_of(start);
@@ -814,6 +831,32 @@ class KinematicIntegrator {
     tracker_.options().every_step = options_.tracker.every_step;
     if (options_.detect_jumps) tracker_.reset(start);
     return true;
+  }
+
+  // CVODE could not step past t because every solve beyond it landed on another minimum
+  // (left_branch()): the branch ends there, a fold the gap-curvature events did not catch (its
+  // curvature falls to zero within CVODE's last, tiny step). Switched as at a fold event from
+  // the state at t, and counted as located (it is bracketed by that step). False if it is not
+  // that case, or no distinct branch is found (the failure then stands, with its message).
+  bool fold_at_branch_end(double t, double* u, Orbit& out) {
+    if (!options_.detect_jumps || options_.jumps_end_orbit || !rejected_left_branch_ ||
+        !(rejected_time_ >= t) || ++branch_end_folds_ > 8)
+      return false;
+    current_ = accepted_;
+    CVodeGetDky(cvode_.memory(), t, 0, cvode_.state());
+    for (const Side side : kBothSides)
+      if (std::abs(rejected_.chi(side) - accepted_.chi(side)) > kBranchJump &&
+          switch_branch(t, u[0], u[1], side, true, out)) {
+        ++out.located_jumps;
+        settle(t, u, out);
+        count_work(out);
+        rejected_left_branch_ = false;
+        if (CVodeReInit(cvode_.memory(), t, cvode_.state()) < 0) return false;
+        accepted_ = current_;
+        record(t, u, current_, out);
+        return true;
+      }
+    return false;
   }
 
   // Where CVODE could not step past the state at t (accepted_): the right-hand side failed
@@ -1195,6 +1238,8 @@ class KinematicIntegrator {
   double chi_rate_ = 0.0;  // [m/rad] the contact points' speed over the last plain step
   ContactState rejected_;  // the last contact the right-hand side could not use, at
   double rejected_time_ = -std::numeric_limits<double>::infinity();
+  bool rejected_left_branch_ = false;  // the last rejection was left_branch()'s
+  int branch_end_folds_ = 0;           // fold_at_branch_end() switches in this orbit
   std::string last_error_;
 };
 
