@@ -503,6 +503,7 @@ void bind_motion(py::module_& m) {
         d["departure"] = v.departure;
         d["limit"] = v.limit == ValidityLimit::kAccuracy      ? "accuracy"
                      : v.limit == ValidityLimit::kContactJump ? "contact jump"
+                     : v.limit == ValidityLimit::kProfileEnd  ? "profile end"
                                                               : "solver failed";
         d["warning"] = v.warning;
         d["message"] = v.message;
@@ -510,8 +511,9 @@ void bind_motion(py::module_& m) {
       },
       py::arg("geometry"), py::arg("taylor"),
       "Where the cubic model holds: the orbit whose cubic rates depart by 1 % from the exact "
-      "ones. A dict: lateral [m], yaw_amplitude, roll_amplitude [rad], departure, limit, "
-      "warning, message.");
+      "ones. A dict: lateral [m], yaw_amplitude, roll_amplitude [rad], departure, limit "
+      "(\"accuracy\", \"contact jump\", \"profile end\" or \"solver failed\"), warning, "
+      "message.");
 
   m.def(
       "orbit",
