@@ -83,6 +83,31 @@ void BM_S1002_10Periods_5mm(benchmark::State& state) {
   periods(state, g, true, 5e-3, 10);
 }
 
+// The CLI's default backbone (lateral amplitudes 0.5, 1, 2, 3, 4, 5, 6 mm, one period each, one
+// integrator: the continuation to each start goes on from the last, continue_to_start()), over
+// whole periods (argument 0) or half periods by reversibility (1, IntegratorOptions::
+// half_period). The ratio of the two medians is the gain of the half periods.
+void BM_S1002_Backbone(benchmark::State& state) {
+  static const ContactGeometry g = s1002();
+  IntegratorOptions o;
+  o.relative_tolerance = 1e-10;
+  o.record_trajectory = false;
+  o.half_period = state.range(0) != 0;
+  long steps = 0, jumps = 0;
+  for (auto _ : state) {
+    KinematicIntegrator it(g, o);
+    steps = jumps = 0;
+    for (const double a : {0.5e-3, 1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3}) {
+      const Orbit orbit = it.orbit(a);
+      if (!orbit.ok) state.SkipWithError(orbit.message.c_str());
+      steps += orbit.steps;
+      jumps += static_cast<long>(orbit.jumps.size());
+    }
+  }
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["jumps"] = static_cast<double>(jumps);
+}
+
 // One right-hand side (warm-started contact solve and the rates), as CVODE calls it.
 void BM_S1002_RightHandSide(benchmark::State& state) {
   static const ContactGeometry g = s1002();
@@ -211,6 +236,12 @@ BENCHMARK(BM_S1002_100Periods_ScanEveryStep)
 BENCHMARK(BM_S1002_10Periods_5mm)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_S1002_Backbone)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_Analytic_100Periods)

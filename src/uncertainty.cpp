@@ -124,10 +124,13 @@ ReplicaNumbers replica_numbers(const Options& o, const Result& nominal, std::siz
   } catch (const std::exception&) {
     out.conicity.assign(kConicityAmplitudes.size(), kNoValue);
   }
-  // The orbits, without trajectories, at a tolerance the noise does not need finer.
+  // The orbits, without trajectories, at a tolerance the noise does not need finer, over half
+  // their periods where reversibility allows (IntegratorOptions::half_period): the replicas
+  // need the period and the wavelength, not the closure.
   IntegratorOptions io;
   io.relative_tolerance = std::max(o.rtol, 1e-8);
   io.record_trajectory = false;
+  io.half_period = true;
   io.global = global_check(wheel_noise, rail_noise);
   KinematicIntegrator integrator(geometry, io);
   auto orbit = [&](double amplitude, AmplitudeKind kind) {

@@ -57,4 +57,20 @@ struct ContactGeometry {
   }
 };
 
+// Whether both sides have the same local profiles (a pair symmetric about the track centre, as
+// symmetric_geometry() and local() make): the same domains, and the same c and c' at 65
+// points of each (bit for bit).
+inline bool mirror_symmetric(const ContactGeometry& g) {
+  const auto alike = [](const LocalProfile& a, const LocalProfile& b) {
+    if (a.lower() != b.lower() || a.upper() != b.upper()) return false;
+    for (int k = 0; k <= 64; ++k) {
+      const double chi = a.lower() + (a.upper() - a.lower()) * k / 64.0;
+      for (int order = 0; order < 2; ++order)
+        if (a.derivative(chi, order) != b.derivative(chi, order)) return false;
+    }
+    return true;
+  };
+  return alike(g.wheel[0], g.wheel[1]) && alike(g.rail[0], g.rail[1]);
+}
+
 }  // namespace wheelset

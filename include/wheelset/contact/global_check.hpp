@@ -88,6 +88,7 @@ struct GlobalCheckOptions {
   // scan value, an upper bound. A refined minimum lies at most ~g''·step²/8 (≈ 10 µm for the
   // sharpest flange arcs at a 1 mm step) below the scan, so nothing near contact is missed.
   double refine_below = 2e-4;  // [m]
+  bool operator==(const GlobalCheckOptions&) const = default;
 
   // The same check at a fine step with every minimum polished: for locating the target of a
   // jump, where it can be a shallow dent beside the contact's own valley.

@@ -258,11 +258,21 @@ inline DeltaRTable independent_wheels_delta_r(const Track& left, const Track& ri
 
   DeltaRTable table;
   table.points.reserve(ys.size());
-  for (double y : ys) {
+  // One track for both sides (a symmetric pair): the left wheel at y is the right one at −y
+  // (the same shift, so the same numbers), and ys is symmetric: half the contacts.
+  const bool one_track = &left == &right;
+  std::vector<SideContact> right_contacts;
+  if (one_track)
+    for (const double y : ys)
+      right_contacts.push_back(independent_wheel_contact(right, Side::kRight, y, options));
+  for (std::size_t i = 0; i < ys.size(); ++i) {
+    const double y = ys[i];
     DeltaRPoint p;
     p.y = y;
-    p.left = independent_wheel_contact(left, Side::kLeft, y, options);
-    p.right = independent_wheel_contact(right, Side::kRight, y, options);
+    p.left = one_track ? right_contacts[ys.size() - 1 - i]
+                       : independent_wheel_contact(left, Side::kLeft, y, options);
+    p.right =
+        one_track ? right_contacts[i] : independent_wheel_contact(right, Side::kRight, y, options);
     p.r_left = p.left.rolling_radius;
     p.r_right = p.right.rolling_radius;
     p.delta_r = p.r_right - p.r_left;

@@ -124,6 +124,18 @@ struct IntegratorOptions {
   // Orbit::stop) instead of a switch of the branch. For local profile functions, whose far
   // parts are not a profile (the CLI's --local).
   bool jumps_end_orbit = false;
+  // Half the integration by reversibility (docs/theory.md, "Half periods"). The motion is
+  // reversible under R1: (ψ, x, t) → (−ψ, −x, −t) for any pair (the mirror x → −x of extruded
+  // rails and revolved wheels), and for a pair symmetric about the track centre also under
+  // R2: (y, ϑ, x, t) → (−y, −ϑ, −x, −t). An orbit that starts on the fixed set of one of them (a
+  // lateral amplitude: ψ = 0; a yaw amplitude of a symmetric pair: y = 0) and meets it again is
+  // periodic, with twice that time as its period. With half_period a one-period orbit ends
+  // there: T = 2 T½ and L = 2 x(T½). The closure is then the mirror check of a symmetric pair
+  // (the state at T½ against the start mirrored, y → −y, ϑ → −ϑ, ψ → −ψ: R1 R2 maps the orbit
+  // onto itself); NaN for another pair. Not where the first half has a fold (a branch end is not
+  // reversible: backwards, the contact would stay on the other branch) or a missed jump: the
+  // orbit then runs its full period, as without the option (Orbit::by_reversibility says which).
+  bool half_period = false;
 };
 
 // Why an orbit ended before it closed, where the integrator can tell (Orbit::stop).
@@ -190,6 +202,9 @@ struct Orbit {
   // The largest |χ| and |γ| of the contact points along the orbit (both sides) [m]: how much
   // of the profiles' domains it used.
   double wheel_reach = 0.0, rail_reach = 0.0;
+  // Ended after half its period (IntegratorOptions::half_period): `jumps`, the counters and the
+  // trajectory are the first half's; the closure is the mirror check (NaN if not symmetric).
+  bool by_reversibility = false;
 };
 
 struct BackbonePoint {
@@ -207,6 +222,7 @@ class KinematicIntegrator {
         options_(options),
         tracker_(solver_.geometry(), options_.global, options_.tracker),
         tolerance_(solver_options.tolerance),
+        mirror_symmetric_(mirror_symmetric(solver_.geometry())),
         cvode_(3, &KinematicIntegrator::rhs, this) {
     if (options_.single_branch) options_.detect_jumps = false;  // one branch: no events
     void* mem = cvode_.memory();
@@ -344,15 +360,20 @@ class KinematicIntegrator {
   // branch (single_branch, jumps_end_orbit). Its state is then the last one on the branch.
   ContactState continue_to_start(double amplitude, AmplitudeKind kind, OrbitStop* stop) const {
     const bool one_branch = options_.single_branch;
-    ContactState s = solver_.solve_at_lateral(0.0, 0.0);
     const double full = std::copysign(options_.start_step, amplitude);
-    double at = 0.0, step = full;
+    ContactPath& path = start_paths_[kind == AmplitudeKind::kLateral ? 0 : 1][amplitude < 0];
+    if (!path.continues(amplitude, options_)) path = ContactPath{};  // from the centre
+    ContactState s = path.valid ? path.state : solver_.solve_at_lateral(0.0, 0.0);
+    double at = path.valid ? path.at : 0.0, step = path.valid ? path.step : full;
     const auto solve_at = [&](double a, const ContactState& guess) {
       return kind == AmplitudeKind::kLateral ? solver_.solve_at_lateral(a, 0.0, guess)
                                              : solver_.solve_at_lateral(0.0, a, guess);
     };
     while (s.ok() && std::abs(at) < std::abs(amplitude)) {
-      const double a = std::abs(amplitude - at) <= std::abs(step) ? amplitude : at + step;
+      const bool last_step = std::abs(amplitude - at) <= std::abs(step);
+      if (last_step && std::abs(at) > std::abs(path.at))
+        path.keep(amplitude, at, step, s, options_);
+      const double a = last_step ? amplitude : at + step;
       ContactState next = solve_at(a, s);
       if (!next.ok() && !one_branch) {
         // A fold (the branch ends) or a step too long where the contact slides fast (flange
@@ -778,6 +799,11 @@ class KinematicIntegrator {
         if (half_period && t > 0.0) {
           ++crossings;
           if (crossings == 1) out.half_period = t;
+          if (crossings == 1 && periods == 1 && reversible_half(phase_root, out)) {
+            out.end = s;
+            finish_half(out, t, u);
+            return;
+          }
           if (crossings == needed) {
             out.end = s;
             finish(out, t, u, periods, true);
@@ -1222,10 +1248,61 @@ class KinematicIntegrator {
     out.closure_lateral = std::abs(out.end.lateral() - out.start.lateral());
   }
 
+  // The continuation from the centre to an orbit's start (continue_to_start()) follows the same
+  // path for every amplitude of one kind and sign. Its loop state before the first shortened
+  // step is kept, and a larger amplitude goes on from there: the same steps and solves as from
+  // the centre, so the same start, bit for bit, whatever orbits came before.
+  struct ContactPath {
+    bool valid = false;
+    double amplitude = 0.0;       // the amplitude whose continuation left this state
+    double at = 0.0, step = 0.0;  // the loop state: position reached and next step
+    ContactState state;           // the contact at `at`
+    double start_step = 0.0;      // the options the path depends on
+    bool single_branch = false, jumps_end_orbit = false;
+    GlobalCheckOptions global;
+    bool continues(double a, const IntegratorOptions& o) const {
+      return valid && std::abs(a) >= std::abs(amplitude) && start_step == o.start_step &&
+             single_branch == o.single_branch && jumps_end_orbit == o.jumps_end_orbit &&
+             global == o.global;
+    }
+    void keep(double a, double at_now, double step_now, const ContactState& s,
+              const IntegratorOptions& o) {
+      *this = {true,    a, at_now, step_now, s, o.start_step, o.single_branch, o.jumps_end_orbit,
+               o.global};
+    }
+  };
+  mutable std::array<std::array<ContactPath, 2>, 2> start_paths_{};  // [kind][amplitude < 0]
+
+  // Whether an orbit of `phase_root` may end at its first half period (IntegratorOptions::
+  // half_period): a lateral start (R1, any pair) or a yaw start of a symmetric pair (R2), with
+  // no fold and no missed jump so far.
+  bool reversible_half(int phase_root, const Orbit& out) const {
+    if (!options_.half_period || out.missed_jumps > 0) return false;
+    if (phase_root != kPhaseYaw && !mirror_symmetric_) return false;
+    return std::none_of(out.jumps.begin(), out.jumps.end(),
+                        [](const OrbitJump& j) { return j.fold; });
+  }
+
+  // finish() of an orbit ended at its first half period t (reversible_half()).
+  void finish_half(Orbit& out, double t, const double* u) {
+    finish(out, 2.0 * t, u, 1, true);
+    out.by_reversibility = true;
+    out.wavelength = 2.0 * u[2];
+    out.equivalent_conicity = 4.0 * std::numbers::pi * std::numbers::pi * geometry().r *
+                              geometry().d / (out.wavelength * out.wavelength);
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    out.closure_error = mirror_symmetric_ ? std::max(std::abs(out.end.yaw + out.start.yaw),
+                                                     std::abs(out.end.roll + out.start.roll))
+                                          : kNaN;
+    out.closure_lateral =
+        mirror_symmetric_ ? std::abs(out.end.lateral() + out.start.lateral()) : kNaN;
+  }
+
   ContactSolver solver_;
   IntegratorOptions options_;
   ContactTracker tracker_;        // competing minima of both sides (the gap events)
   double tolerance_;              // the contact solver's
+  bool mirror_symmetric_;         // both sides' profiles alike (mirror_symmetric())
   detail::CvodeWorkspace cvode_;  // owns every CVODE resource
   ContactState current_;          // warm start of every contact solve (the current branch)
   long rhs_failures_ = 0;
