@@ -55,7 +55,10 @@ class S1002Functions : public ::testing::TestWithParam<double> {};
 TEST_P(S1002Functions, SymmetricContinuousAndJumpsWhereTwoContactsTouch) {
   const double n = GetParam();
   const Pair pair = s1002_uic60(n);
-  const ContactFunctions functions(pair.track, pair.centred);
+  // Both sides solved (no mirror image): their symmetry is the check.
+  ContactFunctionOptions both_sides;
+  both_sides.mirror = false;
+  const ContactFunctions functions(pair.track, pair.centred, both_sides);
   const ContactFunctionTable t = functions.table(0.008, 1e-5);
   ASSERT_TRUE(t.stopped.empty()) << t.stopped;
   ASSERT_EQ(t.points.size(), 1601u);
@@ -125,6 +128,53 @@ TEST_P(S1002Functions, SymmetricContinuousAndJumpsWhereTwoContactsTouch) {
     EXPECT_LT(gap_b, 0.0);
     EXPECT_NEAR(g.wheel[index(side)].origin() + where_b, j.to_wheel_s, 5e-5);
   }
+}
+
+// The default table of a symmetric pair at zero yaw takes its side y < 0 as the mirror image of
+// y > 0 (ContactFunctionOptions::mirror): the same table as both sides solved, to the solver's
+// tolerance, and the same jumps to their bisection's resolution (1 µm each).
+TEST_P(S1002Functions, MirroredSideEqualsTheSolvedOne) {
+  const Pair pair = s1002_uic60(GetParam());
+  ContactFunctionOptions both_sides;
+  both_sides.mirror = false;
+  const ContactFunctionTable solved =
+      ContactFunctions(pair.track, pair.centred, both_sides).table(0.008, 1e-5);
+  const ContactFunctionTable mirrored =
+      ContactFunctions(pair.track, pair.centred).table(0.008, 1e-5);
+  ASSERT_EQ(mirrored.points.size(), solved.points.size());
+  for (std::size_t k = 0; k < solved.points.size(); ++k) {
+    const auto& a = mirrored.points[k];
+    const auto& b = solved.points[k];
+    ASSERT_EQ(a.lateral, b.lateral);
+    EXPECT_NEAR(a.delta_r, b.delta_r, 1e-12) << a.lateral;
+    EXPECT_NEAR(a.roll, b.roll, 1e-11) << a.lateral;  // the solves converge to 1e-12
+    EXPECT_NEAR(a.vertical, b.vertical, 1e-11) << a.lateral;
+    EXPECT_NEAR(a.state.lateral(), b.state.lateral(), 1e-14) << a.lateral;
+    for (std::size_t i = 0; i < 2; ++i) {
+      EXPECT_NEAR(a.wheel_s[i], b.wheel_s[i], 1e-10) << a.lateral;
+      EXPECT_NEAR(a.rail_y[i], b.rail_y[i], 1e-10) << a.lateral;
+      EXPECT_NEAR(a.contact_angle[i], b.contact_angle[i], 1e-9) << a.lateral;
+      EXPECT_NEAR(a.track_y[i], b.track_y[i], 1e-10) << a.lateral;
+      EXPECT_EQ(a.flange[i], b.flange[i]) << a.lateral;
+      if (std::isfinite(b.competing_gap[i])) {
+        EXPECT_NEAR(a.competing_gap[i], b.competing_gap[i], 1e-10) << a.lateral;
+      }
+    }
+  }
+  ASSERT_EQ(mirrored.jumps.size(), solved.jumps.size());
+  for (std::size_t j = 0; j < solved.jumps.size(); ++j) {
+    EXPECT_NEAR(mirrored.jumps[j].lateral, solved.jumps[j].lateral, 2e-6);
+    EXPECT_EQ(mirrored.jumps[j].side, solved.jumps[j].side);
+    EXPECT_NEAR(mirrored.jumps[j].to_wheel_s, solved.jumps[j].to_wheel_s, 1e-5);
+  }
+  // Under yaw the pair is not mirror symmetric at a given y: both sides are solved.
+  const ContactFunctionTable yawed =
+      ContactFunctions(pair.track, pair.centred).table(0.004, 1e-4, 2e-3);
+  const ContactFunctionTable yawed_solved =
+      ContactFunctions(pair.track, pair.centred, both_sides).table(0.004, 1e-4, 2e-3);
+  ASSERT_EQ(yawed.points.size(), yawed_solved.points.size());
+  for (std::size_t k = 0; k < yawed.points.size(); ++k)
+    EXPECT_EQ(yawed.points[k].delta_r, yawed_solved.points[k].delta_r);
 }
 
 INSTANTIATE_TEST_SUITE_P(Inclinations, S1002Functions, ::testing::Values(40.0, 20.0));

@@ -72,6 +72,9 @@ struct YawLaw {
 };
 
 struct ContactFunctionOptions {
+  // A symmetric pair (mirror_symmetric()) at zero yaw: the table's side y < 0 is the mirror
+  // image of its side y > 0 (ContactFunctions::mirrored()), not solved again. Off: both solved.
+  bool mirror = true;
   double flange_angle = kFlangeContactAngle;  // contact angle that counts as flange contact
   double jump_resolution = 1e-6;              // [m] bisection stops below this
   double penetration_tolerance = 1e-10;       // [m] competing gap below −this is a jump
@@ -91,6 +94,19 @@ class ContactFunctions {
 
   const ContactSolver& solver() const { return solver_; }
 
+  // The mirror image (about the track centre) of a state of a symmetric pair at zero yaw: y and
+  // the roll change sign and the sides are exchanged; the local coordinates χ, δ, ξ, γ of each
+  // contact are unchanged (at zero yaw δ = ξ = 0).
+  static ContactState mirrored(const ContactState& s) {
+    ContactState m = s;
+    m.yaw = -s.yaw;
+    m.roll = -s.roll;
+    m.X[kLateral] = -s.X[kLateral];
+    for (const ContactIndex first : {kChi, kDelta, kXi, kGamma})
+      for (const Side side : kBothSides) m.X[slot(first, side)] = s.X[slot(first, opposite(side))];
+    return m;
+  }
+
   // Table over lateral ∈ [−y_max, y_max] in steps of `step` at yaw ψ.
   ContactFunctionTable table(double y_max, double step, double yaw = 0.0) const {
     return table(y_max, step, YawLaw{yaw, 0.0});
@@ -104,18 +120,37 @@ class ContactFunctions {
       throw InputError("contact functions: no contact at the centred position (" +
                        std::string(to_string(start.status)) + ")");
     const int n = static_cast<int>(std::round(y_max / step));
-    std::vector<ContactFunctionPoint> left;
-    for (const int direction : {-1, +1}) {
+    // A symmetric pair at zero yaw: the side y < 0 is the mirror image of y > 0 (mirrored()),
+    // half the solves, unless the table stops early on the side y > 0.
+    const bool mirror = options_.mirror && yaw.at_zero == 0.0 && yaw.per_metre == 0.0 &&
+                        mirror_symmetric(solver_.geometry());
+    std::vector<ContactFunctionPoint> left, mirrored_left;
+    std::vector<ContactJump> mirrored_jumps;
+    for (const int direction : {+1, -1}) {
+      if (direction < 0 && mirror && out.stopped.empty()) {
+        left = std::move(mirrored_left);
+        out.jumps.insert(out.jumps.end(), mirrored_jumps.begin(), mirrored_jumps.end());
+        break;
+      }
       ContactState state = start;
       std::array<CompetingContact, 2> check{};  // the global check of the accepted state
       for (int k = (direction < 0 ? 1 : 0); k <= n; ++k) {
         const double lateral = direction * k * step;
         std::string why;
+        const std::size_t jumps_before = out.jumps.size();
         if (!advance_adaptive(state, check, lateral, yaw, out.jumps, why, 0)) {
           out.stopped += (out.stopped.empty() ? "" : "; ") + why;
           break;
         }
         (direction < 0 ? left : out.points).push_back(point(state, lateral, check));
+        if (direction < 0 || !mirror) continue;
+        if (k > 0) mirrored_left.push_back(point(mirrored(state), -lateral, {check[1], check[0]}));
+        for (std::size_t j = jumps_before; j < out.jumps.size(); ++j) {
+          ContactJump m = out.jumps[j];
+          m.lateral = -m.lateral;
+          m.side = opposite(m.side);
+          mirrored_jumps.push_back(m);
+        }
       }
     }
     out.points.insert(out.points.begin(), left.rbegin(), left.rend());
