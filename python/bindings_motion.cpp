@@ -98,6 +98,7 @@ py::dict orbit_dict(const Orbit& o) {
   d["rhs_evaluations"] = o.rhs_evaluations;
   d["located_jumps"] = o.located_jumps;
   d["missed_jumps"] = o.missed_jumps;
+  d["by_reversibility"] = o.by_reversibility;
   py::list jumps;
   for (const OrbitJump& j : o.jumps) {
     py::dict jd;
@@ -518,10 +519,11 @@ void bind_motion(py::module_& m) {
   m.def(
       "orbit",
       [](const ContactGeometry& g, double amplitude, const std::string& kind, int periods,
-         double rtol, bool trajectory, const std::string& coordinate, double max_time) {
+         double rtol, bool trajectory, const std::string& coordinate, double max_time,
+         bool half_period) {
         const AmplitudeKind k = amplitude_kind(kind);
-        const IntegratorOptions options =
-            integrator_options(rtol, coordinate, trajectory, max_time);
+        IntegratorOptions options = integrator_options(rtol, coordinate, trajectory, max_time);
+        options.half_period = half_period;
         Orbit o;
         {
           py::gil_scoped_release release;
@@ -532,7 +534,7 @@ void bind_motion(py::module_& m) {
       },
       py::arg("geometry"), py::arg("amplitude"), py::arg("kind") = "lateral",
       py::arg("periods") = 1, py::arg("rtol") = 1e-10, py::arg("trajectory") = true,
-      py::arg("coordinate") = "lateral", py::arg("max_time") = 1e5,
+      py::arg("coordinate") = "lateral", py::arg("max_time") = 1e5, py::arg("half_period") = false,
       "One orbit of the full nonlinear kinematic oscillation (eq. 5, CVODE), through the "
       "contact jumps, from a turning point: kind \"lateral\" (amplitude of y [m], start at "
       "psi = 0, y = A toward +e2) or \"yaw\" (amplitude of psi [rad]). Time is the spin angle "
@@ -541,7 +543,9 @@ void bind_motion(py::module_& m) {
       "[m], closure_error, jumps (list of dicts), steps, ..., trajectory (a dict of arrays, "
       "one sample per CVODE step: time, yaw, roll [rad], x, y, z [m], chi, gamma (n, 2) [m], "
       "yaw_rate, roll_rate, forward_rate per unit spin rate). A failed orbit has ok False and "
-      "its message.");
+      "its message. half_period: end a one-period orbit at its first half period by "
+      "reversibility where that holds (by_reversibility True; closure_error and "
+      "closure_lateral are then the mirror check of a symmetric pair, NaN otherwise).");
   m.def(
       "backbone",
       [](const ContactGeometry& g, const std::vector<double>& amplitudes, const std::string& kind,

@@ -328,8 +328,10 @@ def orbit(
     trajectory: bool = True,
     coordinate: Literal["lateral", "roll"] = "lateral",
     max_time: float = 1e5,
+    half_period: bool = False,
 ) -> dict[str, Any]:
-    """One orbit (CVODE) through the jumps; amplitude [m] (lateral) or [rad] (yaw)."""
+    """One orbit (CVODE) through the jumps; amplitude [m] (lateral) or [rad] (yaw); with
+    half_period, half the integration by reversibility where it holds."""
 
 def backbone(
     geometry: ContactGeometry,

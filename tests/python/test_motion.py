@@ -34,6 +34,19 @@ def test_orbit_wavelength_is_klingels(knife_edge):
                                    atol=1e-9 * np.max(np.abs(traj["yaw_rate"])))
 
 
+def test_half_period_orbit_is_klingels_too(knife_edge):
+    # Half the integration by reversibility: the same wavelength (Klingel's closed form), and the
+    # mirror check of a symmetric pair (y(T/2) = -A) in place of the closure.
+    klingel = 2 * math.pi * math.sqrt(R * D / H)
+    full = wk.orbit(knife_edge, 2e-3, trajectory=False)
+    half = wk.orbit(knife_edge, 2e-3, trajectory=False, half_period=True)
+    assert half["ok"] and half["by_reversibility"] and not full["by_reversibility"]
+    assert half["wavelength"] == pytest.approx(klingel, rel=1e-6)
+    assert half["frequency_ratio"] == pytest.approx(full["frequency_ratio"], rel=1e-9)
+    assert half["closure_lateral"] < 1e-10
+    assert half["steps"] < 0.6 * full["steps"]
+
+
 def test_yaw_orbit_and_backbone(knife_edge):
     o = wk.orbit(knife_edge, 1e-3, kind="yaw", trajectory=False)
     assert o["ok"] and len(o["trajectory"]["time"]) == 0
