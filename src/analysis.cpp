@@ -290,6 +290,7 @@ void compute_backbone(const Options& o, Result& res, const Report& report) {
   IntegratorOptions io;
   io.relative_tolerance = o.rtol;
   io.record_trajectory = !o.out_dir.empty();
+  io.half_period = o.half_periods;
   io.global = global_check(res.wheel_noise, res.rail_noise);  // default for generated profiles
   // --local: a second contact of the local functions ends the orbit (their far parts are no
   // profile); --single-branch: one branch, no global check, each orbit's domains grown by

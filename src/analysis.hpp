@@ -27,8 +27,12 @@ struct Options {
   double radius_right_mm = 0.0;  // 0: as --radius
   std::string local;             // --local specification (instead of the files)
   bool single_branch = false;    // --single-branch: --local orbits on one branch, no global check
-  std::string dr_table;          // evaluate a Δr table alone
-  std::string out_dir;           // --out: results.json, CSV tables, plots
+  // --half-periods: each orbit ends at its first half period by reversibility (IntegratorOptions::
+  // half_period): half the integration, the mirror check in place of the closure. The batch's
+  // rows (which carry no closure) always do.
+  bool half_periods = false;
+  std::string dr_table;  // evaluate a Δr table alone
+  std::string out_dir;   // --out: results.json, CSV tables, plots
   double gauge_mm = 1435.0;
   double inclination = 40.0;  // 40 means 1:40; 0: the rail file is already inclined
   double flange_back_mm = 1360.0;

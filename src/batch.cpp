@@ -276,11 +276,12 @@ std::size_t count_failed(const std::vector<nlohmann::json>& rows) {
 }  // namespace
 
 std::string batch_settings_text(const BatchOptions& o) {
-  return fmt::format("analyses={} smoothing={:.17g} rtol={:.17g} amplitudes_mm=1..6 version={}",
-                     !o.exact_3d ? "en15302"
-                     : o.en15302 ? "all"
-                                 : "exact3d",
-                     o.defaults.smoothing_mm, o.defaults.rtol, WHEELSET_VERSION);
+  return fmt::format(
+      "analyses={} smoothing={:.17g} rtol={:.17g} amplitudes_mm=1..6 orbits=half version={}",
+      !o.exact_3d ? "en15302"
+      : o.en15302 ? "all"
+                  : "exact3d",
+      o.defaults.smoothing_mm, o.defaults.rtol, WHEELSET_VERSION);
 }
 
 Options pair_options(const BatchPair& p, const BatchOptions& b) {
@@ -305,6 +306,7 @@ Options pair_options(const BatchPair& p, const BatchOptions& b) {
     o.smoothing_check_mm = 0.0;
   }
   o.parallel_stages = false;  // the batch's threads run the pairs
+  o.half_periods = true;      // a row carries no closure: half the integration
   return o;
 }
 

@@ -122,6 +122,11 @@ OptionHandles define_options(CLI::App& app, Options& o) {
       "with --local: the paper's model, orbits on one contact branch of the local functions (no "
       "global check; the domains grow as an orbit needs)");
   single_branch_option->needs(local_option);
+  app.add_flag("--half-periods", o.half_periods,
+               "end each orbit at its first half period, where reversibility makes the rest its "
+               "mirror image: half the integration time; the closure column is then the mirror "
+               "check (y and roll at T/2 against -A and the start's -roll) and the jumps those of "
+               "the first half; an orbit with a fold runs its whole period");
   wheel_option->excludes(dr_option)->excludes(local_option);
   rail_option->excludes(dr_option)->excludes(local_option);
   local_option->excludes(dr_option);

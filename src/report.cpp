@@ -388,6 +388,7 @@ nlohmann::json backbone_json(const BackboneEntry& b) {
           {"wavelength_m", value(o.wavelength)},
           {"equivalent_conicity", value(o.equivalent_conicity)},
           {"closure_error", value(o.closure_error)},
+          {"by_reversibility", o.by_reversibility},
           {"missed_jumps", o.missed_jumps},
           {"located_jumps", o.located_jumps},
           {"wheel_reach_mm", o.wheel_reach * 1e3},
@@ -584,14 +585,20 @@ void print_backbone(const Result& res) {
       fmt::print("  {}  no closed orbit: {}\n", given, ob.message);
       continue;
     }
-    fmt::print("  {} {:10.6f} {:11.4f} {:11.4f} {:10.4f} {:9.4f} {:6d} {:9.1e}{}\n", given,
+    fmt::print("  {} {:10.6f} {:11.4f} {:11.4f} {:10.4f} {:9.4f} {:6d} {:9.1e}{}{}\n", given,
                ob.frequency_ratio, ob.wavelength, ob.yaw_amplitude * 1e3, ob.roll_amplitude * 1e3,
                ob.equivalent_conicity, static_cast<int>(ob.jumps.size()), ob.closure_error,
+               ob.by_reversibility ? "*" : "",
                b.kind == AmplitudeKind::kYaw
                    ? fmt::format("  (lateral {:.3f} mm)", ob.lateral_amplitude * 1e3)
                    : "");
   }
-  fmt::print("  (tan ge = 4 pi^2 r d / L^2; closure: state after one period minus the start)\n");
+  const bool any_half = std::any_of(res.backbone.begin(), res.backbone.end(),
+                                    [](const auto& b) { return b.orbit.by_reversibility; });
+  fmt::print("  (tan ge = 4 pi^2 r d / L^2; closure: state after one period minus the start{})\n",
+             any_half ? "; *: half a period by reversibility, jumps of the first half, closure the "
+                        "mirror check, the state at T/2 against the start mirrored"
+                      : "");
 }
 
 // print_text, last section: the warnings collected by compute().
@@ -614,7 +621,8 @@ void add_input_json(nlohmann::json& j, const Options& o, const Result& res) {
         {"rail_extent_m", s.knife_edge ? nlohmann::json(nullptr) : nlohmann::json(s.rail_extent)},
         {"single_branch", res.single_branch},
         {"model", local_model(res)},
-        {"rtol", res.rtol}};
+        {"rtol", res.rtol},
+        {"half_periods", o.half_periods}};
   } else {
     const auto& s = res.track->setup();
     j["input"] = {{"wheel_file", o.wheel_file},
@@ -625,7 +633,8 @@ void add_input_json(nlohmann::json& j, const Options& o, const Result& res) {
                   {"nominal_radius_mm", s.nominal_radius * 1e3},
                   {"smoothing_wavelength_mm",
                    o.smoothing_mm >= 0 ? o.smoothing_mm : res.wheel_noise.smoothing_mm},
-                  {"rtol", res.rtol}};
+                  {"rtol", res.rtol},
+                  {"half_periods", o.half_periods}};
     j["profiles"] = profile_noise_json(res);
   }
 }

@@ -236,8 +236,10 @@ TEST(Batch, RowsEqualTheSingleRunsOfTheirPairs) {
                         Case{"measured", kMeasured + "/avg_wheel.whl", kMeasured + "/avg_HR.BAN",
                              "--uncertainty 0"}}) {
     SCOPED_TRACE(c.id);
-    const auto single =
-        run_cli("--profile " + c.wheel + " --rail " + c.rail + " --format json " + c.args);
+    // The rows' orbits run over half periods (a row has no closure): the single run with
+    // --half-periods is the same computation.
+    const auto single = run_cli("--profile " + c.wheel + " --rail " + c.rail +
+                                " --format json --half-periods " + c.args);
     ASSERT_EQ(single.exit_code, 0) << single.err;
     const nlohmann::json s = nlohmann::json::parse(single.out);
     const nlohmann::json& row = by_id(rows, c.id);

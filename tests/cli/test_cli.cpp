@@ -118,6 +118,34 @@ TEST(Cli, TextReportOnBundledProfiles) {
   EXPECT_TRUE(r.err.empty()) << r.err;
 }
 
+// --half-periods: the same orbits over half their periods (reversibility). The default run
+// integrates the second half too, an independent check: the wavelengths agree to 1e-8, the
+// mirror check stands in for the closure, and the first half holds half the jumps.
+TEST(Cli, HalfPeriodsGiveTheOrbitsOfTheWholePeriods) {
+  const std::string args = kBundled + " --format json --amplitudes 1,3,6";
+  const CliRun full = run_cli(args), half = run_cli(args + " --half-periods");
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  ASSERT_EQ(half.exit_code, 0) << half.err;
+  const nlohmann::json f = nlohmann::json::parse(full.out), h = nlohmann::json::parse(half.out);
+  EXPECT_EQ(f["input"]["half_periods"], false);
+  EXPECT_EQ(h["input"]["half_periods"], true);
+  ASSERT_EQ(f["backbone"].size(), 3u);
+  ASSERT_EQ(h["backbone"].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto &a = h["backbone"][i], &b = f["backbone"][i];
+    ASSERT_TRUE(a["ok"] && b["ok"]) << a["message"] << b["message"];
+    EXPECT_TRUE(a["by_reversibility"].get<bool>());
+    EXPECT_FALSE(b["by_reversibility"].get<bool>());
+    EXPECT_NEAR(a["wavelength_m"].get<double>(), b["wavelength_m"].get<double>(),
+                1e-8 * b["wavelength_m"].get<double>());
+    EXPECT_LT(a["closure_error"].get<double>(), 1e-8);
+    EXPECT_EQ(2 * a["jumps"].size(), b["jumps"].size());
+  }
+  const CliRun text = run_cli(kBundled + " --amplitudes 1 --half-periods");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("half a period by reversibility"), std::string::npos) << text.out;
+}
+
 TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(run_cli("--version").exit_code, 0);
   const CliRun help = run_cli("--help");
