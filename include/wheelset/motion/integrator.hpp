@@ -874,10 +874,8 @@ class KinematicIntegrator {
       if (std::abs(rejected_.chi(side) - accepted_.chi(side)) > kBranchJump &&
           switch_branch(t, u[0], u[1], side, true, out)) {
         ++out.located_jumps;
-        settle(t, u, out);
-        count_work(out);
         rejected_left_branch_ = false;
-        if (CVodeReInit(cvode_.memory(), t, cvode_.state()) < 0) return false;
+        if (!restart_after_switch(t, u, out)) return false;
         accepted_ = current_;
         record(t, u, current_, out);
         return true;
@@ -1005,10 +1003,8 @@ class KinematicIntegrator {
     }
     t = t_cross;
     ++out.located_jumps;
-    settle(t, u, out);
+    restart_after_switch(t, u, out);
     s = current_;
-    count_work(out);
-    CVodeReInit(cvode_.memory(), t, cvode_.state());
     record(t, u, s, out);
     return true;
   }
@@ -1060,10 +1056,8 @@ class KinematicIntegrator {
       }
     }
     const auto restart = [&] {
-      settle(t, u, out);
+      restart_after_switch(t, u, out);
       s = current_;
-      count_work(out);
-      CVodeReInit(cvode_.memory(), t, cvode_.state());
     };
     if (located) {
       CVodeGetDky(cvode_.memory(), t_cross, 0, cvode_.state());  // u = the state at t_cross
@@ -1220,6 +1214,14 @@ class KinematicIntegrator {
     }
     tracker_.reset(current_);
     return deepest_switched;
+  }
+
+  // After a switch of the branch at (t, u), located or not: the cascade it may bring
+  // (settle()), CVODE's counters so far, and CVODE restarted there. False if it cannot restart.
+  bool restart_after_switch(double t, const double* u, Orbit& out) {
+    settle(t, u, out);
+    count_work(out);
+    return CVodeReInit(cvode_.memory(), t, cvode_.state()) >= 0;
   }
 
   // Adds CVODE's counters (since the last (re)initialisation) to the orbit's.
