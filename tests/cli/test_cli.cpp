@@ -146,6 +146,50 @@ TEST(Cli, HalfPeriodsGiveTheOrbitsOfTheWholePeriods) {
   EXPECT_NE(text.out.find("half a period by reversibility"), std::string::npos) << text.out;
 }
 
+// A fold is not reversible: an orbit whose first half holds one runs its whole period with
+// --half-periods too (the same numbers as without it). The MiniProf pair at 1:40 folds at
+// |y| = 1.926 mm (the jump lists of the default run say so): on both sides at 2 mm, in the first
+// half. At 3 and 5 mm the whole period has one fold only, on the right side in the second half:
+// the branch is at the verge of folding there, and which turning of the orbit folds is decided
+// by the integration's own asymmetry (1e-10). The half period, free of it, then differs from
+// the whole one by that ill-conditioning: measured 1.3e-7 and 4e-8 relative in L.
+TEST(Cli, HalfPeriodsRunTheWholePeriodThroughAFold) {
+  const std::string dir = std::string(WHEELSET_SHARED_DIR) + "/refdata/profiles";
+  const std::string args = "--profile " + dir + "/avg_wheel.whl --rail " + dir +
+                           "/avg_HR.BAN --uncertainty 0 --format json --amplitudes 2,3,4,5";
+  const CliRun full = run_cli(args), half = run_cli(args + " --half-periods");
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  ASSERT_EQ(half.exit_code, 0) << half.err;
+  const nlohmann::json f = nlohmann::json::parse(full.out), h = nlohmann::json::parse(half.out);
+  int whole = 0, halved = 0;
+  for (std::size_t i = 0; i < f["backbone"].size(); ++i) {
+    const auto &a = h["backbone"][i], &b = f["backbone"][i];
+    SCOPED_TRACE(b["lateral_amplitude_mm"].dump());
+    ASSERT_TRUE(a["ok"] && b["ok"]) << a["message"] << b["message"];
+    bool fold_in_first_half = false, fold = false;
+    for (const auto& j : b["jumps"]) {
+      fold = fold || j["fold"].get<bool>();
+      fold_in_first_half =
+          fold_in_first_half || (j["fold"].get<bool>() &&
+                                 j["time_rad"].get<double>() < 0.5 * b["period_rad"].get<double>());
+    }
+    EXPECT_EQ(a["by_reversibility"].get<bool>(), !fold_in_first_half);
+    const double relative =
+        std::abs(a["wavelength_m"].get<double>() / b["wavelength_m"].get<double>() - 1);
+    if (fold_in_first_half) {
+      ++whole;
+      EXPECT_EQ(a["wavelength_m"], b["wavelength_m"]);  // the same whole-period integration
+      EXPECT_EQ(a["closure_error"], b["closure_error"]);
+    } else {
+      ++halved;
+      EXPECT_LT(relative, fold ? 3e-7 : 3e-8);            // rtol 1e-10; a fold at the verge: above
+      EXPECT_LT(a["closure_error"].get<double>(), 1e-8);  // the mirror check
+    }
+  }
+  EXPECT_GE(whole, 1);  // the fallback was exercised
+  EXPECT_GE(halved, 2);
+}
+
 TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(run_cli("--version").exit_code, 0);
   const CliRun help = run_cli("--help");
