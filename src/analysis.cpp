@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -412,6 +413,25 @@ void add_result_warnings(Result& res) {
           b.kind == AmplitudeKind::kLateral ? fmt::format("{:g} mm", b.amplitude * 1e3)
                                             : fmt::format("{:g} rad", b.amplitude),
           b.orbit.missed_jumps, b.orbit.closure_error));
+  // Over a whole period the orbit of a symmetric pair folds alike on both sides. A fold on one
+  // side only is a branch at the verge of ending, decided by the integration's own asymmetry
+  // (docs/theory.md, "Half periods": 1.3e-7 in L on the MiniProf sample at 3 mm).
+  for (const auto& b : res.backbone) {
+    if (!b.orbit.ok || b.orbit.by_reversibility) continue;
+    std::array<int, 2> folds{};
+    for (const auto& j : b.orbit.jumps)
+      if (j.fold) ++folds[index(j.side)];
+    if (folds[0] != folds[1])
+      res.warnings.push_back(fmt::format(
+          "the orbit at {} {} folds {} time(s) on the left and {} on the right: on a symmetric "
+          "pair a contact branch that barely ends decides this by rounding, so its period and "
+          "wavelength are ill-conditioned (--half-periods gives the other answer; they differ "
+          "by about 1e-7 on the bundled MiniProf sample)",
+          b.kind == AmplitudeKind::kLateral ? "lateral amplitude" : "yaw amplitude",
+          b.kind == AmplitudeKind::kLateral ? fmt::format("{:g} mm", b.amplitude * 1e3)
+                                            : fmt::format("{:g} rad", b.amplitude),
+          folds[0], folds[1]));
+  }
   if (res.validity.warning)
     res.warnings.push_back(fmt::format(
         "the cubic Taylor model holds only up to a lateral amplitude of {:.3f} mm: kappa and "

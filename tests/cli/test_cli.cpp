@@ -141,6 +141,8 @@ TEST(Cli, HalfPeriodsGiveTheOrbitsOfTheWholePeriods) {
     EXPECT_LT(a["closure_error"].get<double>(), 1e-8);
     EXPECT_EQ(2 * a["jumps"].size(), b["jumps"].size());
   }
+  for (const auto& w : f["warnings"])  // S1002/UIC60 folds nowhere
+    EXPECT_EQ(w.get<std::string>().find("barely ends"), std::string::npos) << w;
   const CliRun text = run_cli(kBundled + " --amplitudes 1 --half-periods");
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("half a period by reversibility"), std::string::npos) << text.out;
@@ -188,6 +190,14 @@ TEST(Cli, HalfPeriodsRunTheWholePeriodThroughAFold) {
   }
   EXPECT_GE(whole, 1);  // the fallback was exercised
   EXPECT_GE(halved, 2);
+  // The whole periods that fold on one side only say so (3 and 5 mm); the half periods do not
+  // see it.
+  int one_sided = 0;
+  for (const auto& w : f["warnings"])
+    one_sided += w.get<std::string>().find("barely ends") != std::string::npos;
+  EXPECT_EQ(one_sided, 2) << f["warnings"];
+  for (const auto& w : h["warnings"])
+    EXPECT_EQ(w.get<std::string>().find("barely ends"), std::string::npos) << w;
 }
 
 TEST(Cli, VersionAndHelp) {
