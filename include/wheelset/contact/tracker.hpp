@@ -32,9 +32,15 @@
 //     any gap): it is evaluated again as soon as its rail point can have travelled that far
 //     (the S1002 flange face over the 60E1 flank's end at 1:40, where the jump back from the
 //     flange was missed). The whole grid is evaluated at the start and after every switch.
+//     The sums since an evaluation are differences of two running totals, and the points come in
+//     blocks of 16 with a summary (lowest bounded gap, largest S, largest lateral sum, least
+//     travel left to a rail end): a block whose summary shows every point safe is not visited.
+//     On a measured profile's fine grid (900 points a side) a step then visits the few blocks
+//     around the contact and the followed minima, not the whole wheel.
 //  4. The local minima of the grid (away from the contact, GlobalCheckOptions::exclusion) whose
 //     gap is below the tracking threshold `track + 2 × (the bound of the next step)` are polished
-//     by Newton in (χ, δ) with the exact profile derivatives, and followed. The next step's bound
+//     by Newton in (χ, δ) with the exact profile derivatives, and followed (only points evaluated
+//     at this step can be below it: the others are above it by their bound). The next step's bound
 //     is the last step's times CVODE's growth of the step (up to 10 after a restart). Besides the
 //     local minima of the grid values, a valley narrower than the grid is a candidate where G_χ
 //     changes sign from − to + between neighbours, or where the gap falls toward a neighbour off
@@ -127,23 +133,15 @@ class ContactTracker {
         full_scan(d, s);
       } else {
         // Point k is safe while G − ΔG(since its evaluation) ≥ track + 2 ΔG(last step), the
-        // bound summed over the steps since (each step's is valid for that step).
+        // bound summed over the steps since (each step's is valid for that step). The sums are
+        // differences of running totals, and a block of points whose summary shows all of them
+        // safe is skipped (examine()).
+        d.total_vertical += d.step.vertical;
+        d.total_lateral += d.step.lateral;
+        d.refreshed.clear();
         const Frame f(p);
-        const std::size_t n = d.chi.size();
-        for (std::size_t k = 0; k < n; ++k) {
-          d.since_vertical[k] += d.step.vertical;
-          d.since_lateral[k] += d.step.lateral;
-          const double S = d.slope[k];
-          // A point whose rail point was off the rail has no gap to bound: it is evaluated
-          // again as soon as its rail point can have reached the rail's end (its gap there can
-          // be anything: the flange face meets the rail's flank at its edge).
-          if (d.since_lateral[k] > options_.window ||
-              (d.off_rail[k] > 0 &&
-               d.since_lateral[k] + 2 * growth_ * d.step.lateral >= d.off_rail[k]) ||
-              d.value[k] - (d.since_vertical[k] + S * d.since_lateral[k]) <
-                  options_.track + 2 * growth_ * (d.step.vertical + S * d.step.lateral))
-            refresh(d, f, k);
-        }
+        for (std::size_t b = 0; b < d.blocks.size(); ++b)
+          if (!block_safe(d, d.blocks[b])) examine(d, f, b);
       }
       d.last = p;
       select(d, s, side);
@@ -295,6 +293,18 @@ class ContactTracker {
     double vertical = 0.0, lateral = 0.0;
     double at(double slope) const { return vertical + slope * lateral; }
   };
+  // The summary of kBlock consecutive grid points when they were last examined (at the running
+  // totals at_vertical, at_lateral): the lowest bound G − ΔG of their gaps, the largest rail
+  // slope S, the largest lateral bound since an evaluation, and the least lateral travel left
+  // before a point whose rail point was off the rail must be evaluated again.
+  struct Block {
+    double lowest = 0.0, slope = 0.0, since_lateral = 0.0;
+    double off_rail = std::numeric_limits<double>::infinity();
+    double at_vertical = 0.0, at_lateral = 0.0;
+  };
+  static constexpr std::size_t kBlock = 16;
+  static constexpr double kRounding = 1e-12;  // [m] covers the rounding of the block summaries
+
   struct Followed {
     TrackedMinimum minimum;  // polished at `at`
     Pose at;
@@ -302,12 +312,17 @@ class ContactTracker {
   };
   struct SideGrid {
     Side side = Side::kLeft;
-    std::vector<double> chi, a, py, radius;             // grid, −r + c_w, σ(d + χ), |p̃|
-    std::vector<double> wheel_slope, d_chi;             // c_w' and G_χ of the circle minimum
-    std::vector<double> value, slope, delta_star;       // the grid's circle minima and their δ
-    std::vector<double> since_vertical, since_lateral;  // the bound since each was evaluated
+    std::vector<double> chi, a, py, radius;        // grid, −r + c_w, σ(d + χ), |p̃|
+    std::vector<double> wheel_slope, d_chi;        // c_w' and G_χ of the circle minimum
+    std::vector<double> value, slope, delta_star;  // the grid's circle minima and their δ
+    std::vector<double> at_vertical, at_lateral;   // the running totals when each was evaluated
     std::vector<double> off_rail;  // how far beyond the rail's ends its rail point was (0: on)
     Bound step;                    // the bound of the last step
+    // The bound summed over all steps since the last full scan (the bound since point k was
+    // evaluated is total − at[k]).
+    double total_vertical = 0.0, total_lateral = 0.0;
+    std::vector<Block> blocks;           // kBlock points each
+    std::vector<std::size_t> refreshed;  // the points evaluated at this step, ascending
     double a_max = 0.0, py_max = 0.0, radius_max = 0.0;
     Pose last;
     std::array<Followed, kTracked> tracked{};
@@ -364,8 +379,10 @@ class ContactTracker {
     d.slope.assign(d.chi.size(), 0.0);
     d.delta_star.assign(d.chi.size(), 0.0);
     d.d_chi.assign(d.chi.size(), 0.0);
-    d.since_vertical.assign(d.chi.size(), 0.0);
-    d.since_lateral.assign(d.chi.size(), 0.0);
+    d.at_vertical.assign(d.chi.size(), 0.0);
+    d.at_lateral.assign(d.chi.size(), 0.0);
+    d.blocks.assign((d.chi.size() + kBlock - 1) / kBlock, Block{});
+    d.refreshed.reserve(d.chi.size());
     d.off_rail.assign(d.chi.size(), 0.0);
     // The rail: Hermite table (value, slope) and the largest slope per block of `window`.
     const LocalProfile& rl = g_.rail[k];
@@ -464,13 +481,65 @@ class ContactTracker {
     d.value[k] = grid_gap(d, f, k);
     const double qy = f.sp * d.a[k] * f.sd + f.cp * d.py[k], qz = d.a[k] * f.cd;
     d.slope[k] = t.max_slope(sg * (f.ct * qy - f.st * qz + f.y) - g_.d);
-    d.since_vertical[k] = d.since_lateral[k] = 0.0;
+    d.at_vertical[k] = d.total_vertical;
+    d.at_lateral[k] = d.total_lateral;
+    d.refreshed.push_back(k);
   }
 
   void full_scan(SideGrid& d, const ContactState& s) {
     ++full_scans_;
     const Frame f(pose_of(s, d.side));
-    for (std::size_t k = 0; k < d.chi.size(); ++k) refresh(d, f, k);
+    d.refreshed.clear();
+    for (std::size_t b = 0; b < d.blocks.size(); ++b) {
+      for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k)
+        refresh(d, f, k);
+      summarise(d, b);
+    }
+  }
+
+  // True if no point of block b can need an evaluation at this step (the tests of examine(),
+  // bounded over the block).
+  bool block_safe(const SideGrid& d, const Block& b) const {
+    const double dv = d.total_vertical - b.at_vertical, dl = d.total_lateral - b.at_lateral;
+    const double next_lateral = 2 * growth_ * d.step.lateral;
+    return b.since_lateral + dl + kRounding <= options_.window &&
+           dl + next_lateral + kRounding < b.off_rail &&
+           b.lowest - (dv + b.slope * dl) >=
+               options_.track + 2 * growth_ * d.step.at(b.slope) + kRounding;
+  }
+
+  // Evaluates again the points of block b that the bound asks for, and summarises the block.
+  void examine(SideGrid& d, const Frame& f, std::size_t b) {
+    const double next_lateral = 2 * growth_ * d.step.lateral;
+    for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k) {
+      const double since_vertical = d.total_vertical - d.at_vertical[k],
+                   since_lateral = d.total_lateral - d.at_lateral[k], S = d.slope[k];
+      // A point whose rail point was off the rail has no gap to bound: it is evaluated again as
+      // soon as its rail point can have reached the rail's end (its gap there can be anything:
+      // the flange face meets the rail's flank at its edge).
+      if (since_lateral > options_.window ||
+          (d.off_rail[k] > 0 && since_lateral + next_lateral >= d.off_rail[k]) ||
+          d.value[k] - (since_vertical + S * since_lateral) <
+              options_.track + 2 * growth_ * d.step.at(S))
+        refresh(d, f, k);
+    }
+    summarise(d, b);
+  }
+
+  void summarise(SideGrid& d, std::size_t b) {
+    Block& s = d.blocks[b];
+    s = Block{};
+    s.at_vertical = d.total_vertical;
+    s.at_lateral = d.total_lateral;
+    s.lowest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k) {
+      const double since_vertical = d.total_vertical - d.at_vertical[k],
+                   since_lateral = d.total_lateral - d.at_lateral[k];
+      s.lowest = std::min(s.lowest, d.value[k] - (since_vertical + d.slope[k] * since_lateral));
+      s.slope = std::max(s.slope, d.slope[k]);
+      s.since_lateral = std::max(s.since_lateral, since_lateral);
+      if (d.off_rail[k] > 0) s.off_rail = std::min(s.off_rail, d.off_rail[k] - since_lateral);
+    }
   }
 
   // Picks the grid minima below the threshold (lowest kTracked) and polishes them, warm-started
@@ -483,7 +552,7 @@ class ContactTracker {
     const double h = n > 1 ? d.chi[1] - d.chi[0] : global_.scan_step;  // grid step
     // A point not evaluated at this step is above the threshold by its bound (update() checks
     // it), so it is no candidate, and as a neighbour its true value is above any candidate's.
-    for (std::size_t k = 0; k < n; ++k) {
+    for (const std::size_t k : d.refreshed) {
       const double v = d.value[k];
       if (!(v < options_.track + 2 * growth_ * d.step.at(d.slope[k]))) continue;
       const double before = k > 0 ? d.value[k - 1] : inf, after = k + 1 < n ? d.value[k + 1] : inf;
