@@ -102,7 +102,8 @@ SmoothingLevel smoothing_level(const CentredContact& c, double smoothing_mm, dou
 
 // The level of a second smoothing: the EN 15302 Δr over ±4 mm suffices for the 3 mm conicity.
 SmoothingLevel smoothing_level(const Track& track, const CentredContact& c, double smoothing_mm) {
-  const DeltaRTable dr = independent_wheels_delta_r(track, track, 4e-3, 1e-4);
+  const DeltaRTable dr =
+      independent_wheels_delta_r(track, track, 4e-3, 1e-4, DeltaROptions{.locate_jumps = false});
   return smoothing_level(c, smoothing_mm,
                          equivalent_conicity(delta_r_function(dr), 3e-3).nonlinear);
 }

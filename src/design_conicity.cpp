@@ -86,7 +86,8 @@ ConicityAtAmplitude conicity_at(const Track& track, double amplitude, const Coni
   ConicityAtAmplitude out;
   out.amplitude = amplitude;
   // EN 15302: Δr of the independent wheels every 0.1 mm, 1 mm beyond the amplitude.
-  const DeltaRTable dr = independent_wheels_delta_r(track, track, amplitude + 1e-3, 1e-4);
+  const DeltaRTable dr = independent_wheels_delta_r(track, track, amplitude + 1e-3, 1e-4,
+                                                    DeltaROptions{.locate_jumps = false});
   out.en15302 = equivalent_conicity(delta_r_function(dr), amplitude).nonlinear;
   if (!o.jumps && !o.exact_3d) return out;
   const CentredContact contact = find_centred_contact(track);

@@ -119,7 +119,8 @@ ReplicaNumbers replica_numbers(const Options& o, const Result& nominal, std::siz
   // EN 15302 Δr as far as the largest conicity amplitude needs (and a margin).
   const double dr_range = kConicityAmplitudes.back() + 1e-3;
   try {
-    const DeltaRTable dr = independent_wheels_delta_r(track, track, dr_range, 1e-4);
+    const DeltaRTable dr = independent_wheels_delta_r(track, track, dr_range, 1e-4,
+                                                      DeltaROptions{.locate_jumps = false});
     for (const auto& c : conicity_table(delta_r_function(dr))) out.conicity.push_back(c.nonlinear);
   } catch (const std::exception&) {
     out.conicity.assign(kConicityAmplitudes.size(), kNoValue);
@@ -141,11 +142,13 @@ ReplicaNumbers replica_numbers(const Options& o, const Result& nominal, std::siz
   };
   for (const double a : o.amplitudes_mm) orbit(a * 1e-3, AmplitudeKind::kLateral);
   for (const double a : o.yaw_amplitudes_rad) orbit(a, AmplitudeKind::kYaw);
-  // The contact-function jumps within 6 mm (the nominal table's step; its yaw law).
+  // The contact-function jumps within 6 mm (the nominal table's step; its yaw law), with the
+  // competing minima tracked between the table points (ContactFunctionOptions::tracked).
   try {
-    const ContactFunctionTable table =
-        ContactFunctions(track, contact, contact_options(wheel_noise, rail_noise))
-            .table(kJumpRange, kReplicaTableStep, nominal.yaw);
+    ContactFunctionOptions functions = contact_options(wheel_noise, rail_noise);
+    functions.tracked = true;
+    const ContactFunctionTable table = ContactFunctions(track, contact, functions)
+                                           .table(kJumpRange, kReplicaTableStep, nominal.yaw);
     for (const auto& j : table.jumps) {
       out.jumps.push_back(j.lateral);
       out.jump_sides.push_back(j.side);

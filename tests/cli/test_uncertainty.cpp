@@ -6,7 +6,9 @@
 // the same spread). scripts/calibrate-uncertainty checks the coverage over 50 seeds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -18,6 +20,8 @@
 
 #include "analysis.hpp"
 #include "uncertainty.hpp"
+#include "wheelset/contact/functions.hpp"
+#include "wheelset/contact/global_check.hpp"
 #include "wheelset/io/any.hpp"
 #include "wheelset/io/write.hpp"
 #include "wheelset/profile/instrument.hpp"
@@ -194,6 +198,92 @@ TEST(MeasuredOrbits, BundledMeasuredSamplesHaveNoMissedJumps) {
   expect_every_orbit_closes(
       run(kRefdata + "/worn_high_mileage.prw", kRefdata + "/MBench_UIC60_v3.prr", o),
       "worn_high_mileage.prw on MBench_UIC60_v3.prr");
+}
+
+// The replicas' contact-function tables follow the competing minima with a ContactTracker
+// (ContactFunctionOptions::tracked) instead of the whole-wheel check at every point, and bisect
+// a jump on the tracked minimum. On the measured pairs whose noise leaves the most valleys (the
+// MiniProf pair; S1002/UIC60 with σ = 5 µm, two seeds), at 1:40 and 1:20:
+//  - the jumps are those of the whole-wheel check, on the same sides, within 5 µm (that check
+//    sees a narrow valley only once it penetrates a little: it is the later of the two);
+//  - each tracked jump is where two contacts touch, by a scan of the whole wheel at 1 µm: the
+//    old branch 2 µm before it does not penetrate, 2 µm after it it does;
+//  - the points away from the jumps are the same.
+double dense_min_gap(const ContactGeometry& g, const ContactState& s, Side side, double exclusion) {
+  double best = std::numeric_limits<double>::infinity();
+  const auto& w = g.wheel[index(side)];
+  for (double chi = w.lower(); chi <= w.upper(); chi += 1e-6)
+    if (std::abs(chi - s.chi(side)) >= exclusion)
+      best = std::min(best, wheel_rail_gap(g, s, side, chi, 0.0));
+  return best;
+}
+
+TEST(Uncertainty, TrackedTablesFindTheJumpsOfTheWholeWheelCheck) {
+  int jumps = 0, checked = 0;
+  const auto compare = [&](const Result& r, const std::string& what) {
+    ASSERT_TRUE(r.track.has_value()) << what;
+    ContactFunctionOptions checking = contact_options(r.wheel_noise, r.rail_noise);
+    ContactFunctionOptions tracking = checking;
+    tracking.tracked = true;
+    const ContactFunctions tracked_functions(*r.track, r.contact, tracking);
+    const ContactFunctionTable a =
+        ContactFunctions(*r.track, r.contact, checking).table(6e-3, 2e-5, r.yaw);
+    const ContactFunctionTable b = tracked_functions.table(6e-3, 2e-5, r.yaw);
+    EXPECT_EQ(a.stopped.empty(), b.stopped.empty()) << what << ": " << a.stopped << b.stopped;
+    ASSERT_EQ(a.jumps.size(), b.jumps.size()) << what;
+    jumps += static_cast<int>(b.jumps.size());
+    const auto near_jump = [&](double y) {
+      for (const auto& t : {a, b})
+        for (const auto& j : t.jumps)
+          if (std::abs(j.lateral - y) < 3e-5) return true;
+      return false;
+    };
+    for (std::size_t j = 0; j < a.jumps.size(); ++j) {
+      EXPECT_NEAR(a.jumps[j].lateral, b.jumps[j].lateral, 5e-6) << what;
+      EXPECT_EQ(a.jumps[j].side, b.jumps[j].side) << what;
+      EXPECT_NEAR(a.jumps[j].to_wheel_s, b.jumps[j].to_wheel_s, 2e-4) << what;
+    }
+    ASSERT_EQ(a.points.size(), b.points.size()) << what;
+    for (std::size_t k = 0; k < a.points.size(); ++k) {
+      if (near_jump(a.points[k].lateral)) continue;
+      EXPECT_NEAR(a.points[k].roll, b.points[k].roll, 1e-12) << what << a.points[k].lateral;
+      EXPECT_NEAR(a.points[k].wheel_s[1], b.points[k].wheel_s[1], 1e-9) << what;
+    }
+    const ContactGeometry& g = tracked_functions.solver().geometry();
+    const double exclusion = checking.global.exclusion;
+    for (const auto& j : b.jumps) {
+      const auto before = std::find_if(b.points.rbegin(), b.points.rend(),
+                                       [&](const auto& p) { return p.lateral < j.lateral; });
+      if (j.lateral < 0 || before == b.points.rend()) continue;
+      const double ya = j.lateral - 2e-6, yb = j.lateral + 2e-6;
+      const ContactState at_a =
+          tracked_functions.solver().solve_at_lateral(-ya, 0.0, before->state);
+      ASSERT_TRUE(at_a.ok()) << what;
+      EXPECT_GT(dense_min_gap(g, at_a, j.side, exclusion), -1e-11) << what << j.lateral;
+      const ContactState at_b = tracked_functions.solver().solve_at_lateral(-yb, 0.0, at_a);
+      if (!at_b.ok()) continue;  // a fold: the old branch ends
+      EXPECT_LT(dense_min_gap(g, at_b, j.side, exclusion), 0.0) << what << j.lateral;
+      ++checked;
+    }
+  };
+  for (const double inclination : {40.0, 20.0}) {
+    Options o;
+    o.uncertainty = 0;
+    o.amplitudes_mm = {};
+    o.yaw_amplitudes_rad = {};
+    o.inclination = inclination;
+    const std::string at = " at 1:" + std::to_string(int(inclination));
+    compare(run(kRefdata + "/avg_wheel.whl", kRefdata + "/avg_HR.BAN", o), "MiniProf pair" + at);
+    for (const std::uint64_t seed : {1u, 2u}) {
+      const auto [wheel, rail] = measured_pair(seed);
+      compare(run(wheel, rail, o), "seed " + std::to_string(seed) + at);
+      std::filesystem::remove(wheel);
+      std::filesystem::remove(rail);
+    }
+  }
+  EXPECT_GE(jumps, 8);
+  EXPECT_GE(checked, 4);
+  std::printf("tracked tables: %d jumps, %d checked by the dense scan\n", jumps, checked);
 }
 
 TEST(UncertaintyCalibration, IntervalsOfTheConicityAt3mmContainTheCleanValue) {

@@ -14,9 +14,12 @@
 
 #include <gtest/gtest.h>
 
+#include "wheelset/io/csv.hpp"
+
 #include <cmath>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 // One namespace per file: the folder is compiled as one unity translation unit.
 namespace test_rolling_radius_difference {
@@ -145,6 +148,51 @@ TEST(DeltaR, JumpBetweenTwoCrownsLocated) {
       EXPECT_NEAR(gap, 2 * a / rw * distance, 0.1 * 2 * a / rw * distance + 1e-9)
           << "side " << index(side) << ", y = " << p.y;
     }
+  }
+}
+
+// The table's points scan on a lattice (the wheel and the rail sampled once); each point must be
+// the contact that the direct scan of independent_wheel_contact() finds at that y, whatever the
+// ratio of the table step to the scan step (1e-4: 5 lattice steps; 5e-5: 3; 1e-5: 1), at the
+// ±y_max that are no multiple of the step, with one track for both sides and with two.
+TEST(DeltaR, TablePointsAreTheDirectContacts) {
+  const std::string dir = WHEELSET_PROFILE_DIR;
+  const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
+                    ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), TrackSetup{});
+  const Track copy = track;  // two tracks: each side scans its own lattice
+  for (const auto& [y_max, step] : {std::pair{8e-3, 1e-4}, {2.02e-3, 5e-5}, {1e-4, 1e-5}})
+    for (const Track* right : {&track, &copy}) {
+      const DeltaRTable table = independent_wheels_delta_r(track, *right, y_max, step);
+      EXPECT_NEAR(table.points.back().y, y_max, 1e-15);
+      for (const DeltaRPoint& p : table.points)
+        for (const Side side : kBothSides) {
+          const SideContact direct = independent_wheel_contact(track, side, p.y);
+          const SideContact& c = p.side(side);
+          EXPECT_NEAR(c.wheel_s, direct.wheel_s, 1e-12) << "y = " << p.y << ", step " << step;
+          EXPECT_NEAR(c.rolling_radius, direct.rolling_radius, 1e-13);
+          EXPECT_NEAR(c.contact_angle, direct.contact_angle, 1e-10);
+          if (std::isfinite(direct.competing_gap))
+            EXPECT_NEAR(c.competing_gap, direct.competing_gap, 1e-12) << "y = " << p.y;
+          else
+            EXPECT_FALSE(std::isfinite(c.competing_gap));
+        }
+    }
+}
+
+// locate_jumps = false: the same points, and no bisection (no jumps), for the conicities.
+TEST(DeltaR, PointsOnlyTableHasTheSamePoints) {
+  const std::string dir = WHEELSET_PROFILE_DIR;
+  const Track track(ProfileCurve::from_points(read_profile_csv(dir + "/S1002.csv")),
+                    ProfileCurve::from_points(read_profile_csv(dir + "/UIC60.csv")), TrackSetup{});
+  const DeltaRTable full = independent_wheels_delta_r(track, track, 7e-3, 1e-4);
+  const DeltaRTable points =
+      independent_wheels_delta_r(track, track, 7e-3, 1e-4, DeltaROptions{.locate_jumps = false});
+  EXPECT_GE(full.jumps.size(), 4u);  // S1002/UIC60 jumps at ±0.21 and ±5.0 mm
+  EXPECT_TRUE(points.jumps.empty());
+  ASSERT_EQ(points.points.size(), full.points.size());
+  for (std::size_t i = 0; i < full.points.size(); ++i) {
+    EXPECT_EQ(points.points[i].y, full.points[i].y);
+    EXPECT_EQ(points.points[i].delta_r, full.points[i].delta_r);
   }
 }
 

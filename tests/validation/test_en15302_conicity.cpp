@@ -197,10 +197,21 @@ Track measured_track(const std::string& wheel, double r0, std::uint64_t seed) {
 class En15302UnderNoise : public ::testing::TestWithParam<NoisyCase> {};
 
 // Seeds 11 … 15; WHEELSET_EN15302_NOISE_SEEDS=N in the environment runs 11 … 10 + N. Over 20
-// seeds (11 … 30) the default smoothing leaves some cases outside their window at the smallest
-// amplitudes, where a conicity of 0.025 has a window of ±0.0125: E2 (seeds 18, 28: 1.1-1.3 and
-// 2.7 mm), E3 (18, 20, 23, 28: 1-1.3 and 2.1-2.3 mm, a jump that comes 0.2 mm early) and E5 (27:
-// 1.1 mm). Seeds 11 … 15 hold everywhere; the issue stays open on the others.
+// seeds (11 … 30) the default smoothing leaves 17 points of some cases outside their window at
+// the smallest amplitudes, where a conicity of 0.025 has a window of ±0.0125: E2 (seeds 18, 28:
+// 1.1-1.3 and 2.7 mm), E3 (18, 20, 23, 28: 1-1.3 and 2.1-2.3 mm) and E5 (27: 1.1 mm); beyond
+// seed 30 also E4 and E5 at some seeds. Two mechanisms, measured (scaled wavelengths, rotated
+// rails, the jumps of the Δr tables):
+//  - E2/E3 are a 1:40 cone on rail A's 300 mm crown: the curvature the smoothing leaves (4-5 1/m
+//    RMS) exceeds the crown's (3.3 1/m), and the tread contact jumps by 1-2.6 mm. A longer
+//    wavelength removes that (17 failing points at 1×, 10 at 1.5×, 6 at 2×), but brings new
+//    failures elsewhere (E1, E4, E5), so it only changes which seeds fail;
+//  - a tilt of the profiles: 5 µm noise at 0.2 mm has a least-squares slope of 0.7-1.5 mrad over
+//    the contact band, 2-3 mrad over the four profiles, at wavelengths no smoother can tell from
+//    the shape. It shifts Δr(0) by 7.5 µm and the equilibrium by 0.15 mm per mrad, so the orbit
+//    meets the flange-root jump (±2.5 mm, unmoved) that much early. A 3 mrad rotation of one clean
+//    rail alone puts E3 out at 2.4 mm. That is the pairs' real sensitivity to the noise.
+// Seeds 11 … 15 hold everywhere (least margin 2 % of the half window, E3 at 2.3 mm).
 std::vector<std::uint64_t> noise_seeds() {
   int n = 5;
   if (const char* v = std::getenv("WHEELSET_EN15302_NOISE_SEEDS")) n = std::max(1, std::atoi(v));

@@ -7,6 +7,9 @@
 // the whole wheel profile of both sides is checked for a competing contact; where one would
 // penetrate, the jump is located by bisection on the old branch (where the competing gap is zero),
 // reported, and the table continues on the new branch. No penetrating state enters the table.
+// With ContactFunctionOptions::tracked the whole-wheel check between table points is a
+// ContactTracker (tracker.hpp) instead, as along an orbit: the same minima below its threshold,
+// bounded from point to point, at a fraction of the cost (the replicas of --uncertainty).
 //
 // Practitioner convention (EN 15302): `lateral` is the displacement toward the RIGHT rail
 // (−e2 in the paper's frame), Δr = r_right − r_left; per-side arrays are indexed by index(Side),
@@ -24,6 +27,7 @@
 #include "wheelset/contact/global_check.hpp"
 #include "wheelset/contact/jump.hpp"
 #include "wheelset/contact/solver.hpp"
+#include "wheelset/contact/tracker.hpp"
 #include "wheelset/error.hpp"
 #include "wheelset/track/centred_contact.hpp"
 
@@ -80,6 +84,11 @@ struct ContactFunctionOptions {
   double penetration_tolerance = 1e-10;       // [m] competing gap below −this is a jump
   double min_jump = 5e-4;  // [m] a smaller move of the contact point is a steep slide, not a jump
   GlobalCheckOptions global;
+  // Follow the competing minima from table point to table point with a ContactTracker instead
+  // of a whole-wheel check at each point: the same jumps (every minimum that can reach zero
+  // within a step is followed), at a fraction of the cost. A point's competing_gap is then the
+  // lowest followed minimum's (+infinity where none is within the tracker's threshold).
+  bool tracked = false;
 };
 
 class ContactFunctions {
@@ -126,6 +135,9 @@ class ContactFunctions {
                         mirror_symmetric(solver_.geometry());
     std::vector<ContactFunctionPoint> left, mirrored_left;
     std::vector<ContactJump> mirrored_jumps;
+    std::optional<ContactTracker> tracker;
+    if (options_.tracked) tracker.emplace(solver_.geometry(), options_.global);
+    Continuation path{tracker ? &*tracker : nullptr, step};
     for (const int direction : {+1, -1}) {
       if (direction < 0 && mirror && out.stopped.empty()) {
         left = std::move(mirrored_left);
@@ -134,11 +146,12 @@ class ContactFunctions {
       }
       ContactState state = start;
       std::array<CompetingContact, 2> check{};  // the global check of the accepted state
+      path.restart(state);
       for (int k = (direction < 0 ? 1 : 0); k <= n; ++k) {
         const double lateral = direction * k * step;
         std::string why;
         const std::size_t jumps_before = out.jumps.size();
-        if (!advance_adaptive(state, check, lateral, yaw, out.jumps, why, 0)) {
+        if (!advance_adaptive(state, check, lateral, yaw, out.jumps, why, 0, path)) {
           out.stopped += (out.stopped.empty() ? "" : "; ") + why;
           break;
         }
@@ -175,7 +188,8 @@ class ContactFunctions {
     if (lateral != 0.0)
       for (int k = 1; k <= n; ++k) {
         std::string why;
-        if (!advance_adaptive(state, check, lateral * k / n, YawLaw{yaw, 0.0}, passed, why, 0))
+        if (!advance_adaptive(state, check, lateral * k / n, YawLaw{yaw, 0.0}, passed, why, 0,
+                              Continuation{}))
           throw ComputationError("contact at y = " + std::to_string(lateral * 1e3) + " mm, yaw " +
                                  std::to_string(yaw * 1e3) + " mrad: " + why);
       }
@@ -231,21 +245,45 @@ class ContactFunctions {
     return track_->to_rail_coordinates(q, track_->rail().value(q));
   }
 
+  // How a continuation checks for competing contacts at its accepted states: the whole-wheel
+  // check (competing_contacts()), or a ContactTracker kept at the last accepted state, whose
+  // bound of the next step is this step's times step / (this step's lateral move), doubled.
+  struct Continuation {
+    ContactTracker* tracker = nullptr;
+    double step = 0.0;  // [m] the table step (the largest move)
+    void restart(const ContactState& s) const {
+      if (tracker != nullptr) tracker->reset(s);
+    }
+  };
+  std::array<CompetingContact, 2> competing(const ContactState& from, const ContactState& to,
+                                            const Continuation& path) const {
+    if (path.tracker == nullptr) return competing_contacts(solver_.geometry(), to, options_.global);
+    const double moved = std::abs(to.lateral() - from.lateral());
+    path.tracker->update(to, std::min(1e6, 2 * path.step / std::max(moved, 1e-12)));
+    std::array<CompetingContact, 2> out{};
+    for (const Side side : kBothSides) {
+      const TrackedMinimum m = path.tracker->lowest(to, side);
+      if (m.found) out[index(side)] = {true, m.chi, m.delta, m.gap};
+    }
+    return out;
+  }
+
   // advance() with step subdivision: where the contact moves fast across the profile (flange
   // root) a full step may be too long for Newton; halve it (from the last good state) up to
   // 10 times.
   bool advance_adaptive(ContactState& state, std::array<CompetingContact, 2>& check, double lateral,
                         const YawLaw& yaw, std::vector<ContactJump>& jumps, std::string& why,
-                        int depth) const {
+                        int depth, const Continuation& path) const {
     ContactState saved = state;
     const std::size_t jumps_before = jumps.size();
-    if (advance(state, check, lateral, yaw, jumps, why)) return true;
+    if (advance(state, check, lateral, yaw, jumps, why, path)) return true;
     if (depth >= 10) return false;
     state = saved;
+    path.restart(state);
     jumps.resize(jumps_before);
     const double middle = 0.5 * (-saved.lateral() + lateral);
-    return advance_adaptive(state, check, middle, yaw, jumps, why, depth + 1) &&
-           advance_adaptive(state, check, lateral, yaw, jumps, why, depth + 1);
+    return advance_adaptive(state, check, middle, yaw, jumps, why, depth + 1, path) &&
+           advance_adaptive(state, check, lateral, yaw, jumps, why, depth + 1, path);
   }
 
   // Solves at `lateral` from `state`; handles jumps on the way. Two kinds of jump end a branch:
@@ -256,20 +294,23 @@ class ContactFunctions {
   // the contact cannot be continued.
   // `check` receives the global check of the accepted state.
   bool advance(ContactState& state, std::array<CompetingContact, 2>& check, double lateral,
-               const YawLaw& yaw, std::vector<ContactJump>& jumps, std::string& why) const {
+               const YawLaw& yaw, std::vector<ContactJump>& jumps, std::string& why,
+               const Continuation& path) const {
     const auto& g = solver_.geometry();
     for (int round = 0; round < 4; ++round) {
       const ContactState trial = solver_.solve_at_lateral(-lateral, yaw.at(lateral), state);
       std::array<CompetingContact, 2> cc{};
       std::optional<Side> side;
       if (trial.ok()) {
-        cc = competing_contacts(g, trial, options_.global);
+        cc = competing(state, trial, path);
         side = lowest_side(
             cc, [&](const CompetingContact& c) { return c.gap < -options_.penetration_tolerance; });
         if (!side) {
           if (!hopped_a_fold(state, check, trial, lateral, yaw, jumps)) {
             state = trial;
             check = cc;
+          } else {
+            path.restart(state);  // on the new branch
           }
           return true;
         }
@@ -290,10 +331,24 @@ class ContactFunctions {
       const std::size_t k = index(jumping);
       double lo = -state.lateral(), hi = lateral;
       ContactState at_lo = state;
+      // The competitor's gap at a bisection state: a tracked competitor is followed by Newton
+      // from where the tracker found it (the same minimum, however narrow its valley), else the
+      // whole-wheel check.
+      TrackedMinimum followed{cc[k].found, cc[k].chi, cc[k].delta, cc[k].gap};
+      const auto competitor_gap = [&](const ContactState& m) {
+        if (path.tracker != nullptr && followed.found) {
+          const TrackedMinimum r = path.tracker->polish(m, jumping, followed.chi, followed.delta);
+          if (r.found && std::abs(r.chi - m.chi(jumping)) >= options_.global.exclusion) {
+            followed = r;
+            return r.gap;
+          }
+        }
+        return competing_contacts(g, m, options_.global)[k].gap;
+      };
       while (std::abs(hi - lo) > options_.jump_resolution) {
         const double mid = 0.5 * (lo + hi);
         const ContactState m = solver_.solve_at_lateral(-mid, yaw.at(mid), at_lo);
-        const bool past = !m.ok() || competing_contacts(g, m, options_.global)[k].gap < 0;
+        const bool past = !m.ok() || competitor_gap(m) < 0;
         (past ? hi : lo) = mid;
         if (!past) at_lo = m;
       }
@@ -319,10 +374,12 @@ class ContactFunctions {
       // (Newton lost it from the warm start, not a discontinuity): continue without a jump.
       if (std::abs(switched.chi(jumping) - at_lo.chi(jumping)) < options_.min_jump) {
         state = switched;
+        path.restart(state);
         continue;
       }
       jumps.push_back(make_jump(0.5 * (lo + hi), jumping, at_lo, switched));
       state = switched;  // continue from the new branch toward `lateral`
+      path.restart(state);
     }
     why = "more than 4 contact jumps within one step at y = " + std::to_string(lateral * 1e3) +
           " mm: reduce the step";

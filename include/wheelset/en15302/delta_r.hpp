@@ -9,7 +9,10 @@
 // they differ from the continuous contact by up to |F'(s)| · 0.05 mm per wheel; see
 // tests/validation/test_en15302_delta_r.cpp). Owns
 // SideContact, DeltaRPoint, ContactJump, DeltaRTable, independent_wheel_contact() (one side, one
-// y) and independent_wheels_delta_r() (the table over y, with the contact jumps located).
+// y) and independent_wheels_delta_r() (the table over y, with the contact jumps located). The
+// table samples each wheel and rail once on a lattice that its steps in y fall on
+// (detail::GapLattice): the same scan, a subtraction per scan point instead of two profile
+// evaluations (tested against independent_wheel_contact() at every point).
 //
 // Conventions (as EN 15302 and README.md):
 //  - y > 0 moves the wheelset toward the RIGHT rail; Δr = r_right − r_left.
@@ -84,6 +87,9 @@ struct DeltaROptions {
   double end_margin = 1e-4;       // [m] a contact this close to the end of the common range
                                   // means the profiles do not reach the contact zone
   double distinct_minima = 5e-5;  // [m] minima closer than this are the same valley
+  // Locate the jumps by bisection (DeltaRTable::jumps). The conicities (conicity.hpp) need only
+  // the points: false skips the bisections (about 20 scans per jump).
+  bool locate_jumps = true;
 };
 
 // The contact of the wheel of `track` on side `side` at displacement y.
@@ -150,15 +156,17 @@ inline double polish_shifted_minimum(const ShiftedGap& gap, double q0, double a,
 }
 }  // namespace detail
 
-inline SideContact independent_wheel_contact(const Track& track, Side side, double y,
-                                             const DeltaROptions& options) {
-  const double shift = side == Side::kRight ? y : -y;
+namespace detail {
+// The lateral range [lo, hi] (side frame) where the wheel of `track`, shifted outward by `shift`,
+// and its rail overlap. Throws InputError (naming `where`) if they do not.
+struct ScanRange {
+  double lo = 0.0, hi = 0.0;
+};
+inline ScanRange scan_range(const Track& track, double shift, const std::string& where) {
   const double q_tape = track.taping_line();
   const ProfileCurve& wheel = track.wheel_profile();
   const double lo = std::max(q_tape + wheel.lower() + shift, track.rail().lower());
   const double hi = std::min(q_tape + wheel.upper() + shift, track.rail().upper());
-  const std::string where =
-      std::string("the ") + to_string(side) + " wheel at y = " + detail::format_mm(y) + " mm";
   if (!(hi - lo > 1e-3))
     throw InputError(wheel.name(), 0,
                      where + " and its rail do not overlap laterally (wheel from " +
@@ -168,36 +176,33 @@ inline SideContact independent_wheel_contact(const Track& track, Side side, doub
                          detail::format_mm(track.rail().upper()) +
                          " mm from the track centre): reduce the displacement range, or check "
                          "gauge, rail placement and flange-back spacing");
-  const detail::ShiftedGap gap{track, shift};
+  return {lo, hi};
+}
 
-  // Dense scan: every local minimum wider than the scan step, polished.
-  // The scan evaluates both curves along increasing q (ProfileCurve::values_increasing, the
-  // same numbers as gap(q), without a segment lookup per point).
-  const int n = std::max(20, static_cast<int>(std::ceil((hi - lo) / options.scan_step)));
-  const std::size_t count = static_cast<std::size_t>(n) + 1;
-  std::vector<double> qs(count), gs(count), wheel_at(count), wheel_radius(count), rail_z(count),
-      scratch(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    qs[i] = i + 1 == count ? hi : lo + (hi - lo) * static_cast<double>(i) / n;
-    wheel_at[i] = qs[i] - shift - q_tape;  // Track::wheel_radius's argument
-  }
-  wheel.values_increasing(wheel_at.data(), count, scratch.data(), wheel_radius.data());
-  track.rail().values_increasing(qs.data(), count, scratch.data(), rail_z.data());
-  const double r0 = track.setup().nominal_radius;
-  for (std::size_t i = 0; i < count; ++i) gs[i] = -(wheel_radius[i] + r0) - rail_z[i];
+inline std::string wheel_at(Side side, double y) {
+  return std::string("the ") + to_string(side) + " wheel at y = " + detail::format_mm(y) + " mm";
+}
+
+// The contact from a dense scan of the gap over `range`: gs[i] the gap at qs[i], q increasing,
+// qs[0] and qs[count − 1] at (or within a scan step of) the range's ends. Every local minimum
+// wider than the scan step is polished; the lowest is the contact.
+inline SideContact contact_from_scan(const Track& track, double shift, const ScanRange& range,
+                                     const double* qs, const double* gs, std::size_t count,
+                                     const DeltaROptions& options, const std::string& where) {
+  const ShiftedGap gap{track, shift};
   struct Minimum {
     double q, g;
   };
   std::vector<Minimum> minima;
-  for (std::size_t i = 0; i < qs.size(); ++i) {
+  for (std::size_t i = 0; i < count; ++i) {
     const bool left_ok = i == 0 || gs[i] <= gs[i - 1];
-    const bool right_ok = i + 1 == qs.size() || gs[i] < gs[i + 1];
+    const bool right_ok = i + 1 == count || gs[i] < gs[i + 1];
     if (!(left_ok && right_ok)) continue;
-    if (i == 0 || i + 1 == qs.size()) {  // at an end of the range: not polished
+    if (i == 0 || i + 1 == count) {  // at an end of the range: not polished
       minima.push_back({qs[i], gs[i]});
       continue;
     }
-    const double q = detail::polish_shifted_minimum(gap, qs[i], qs[i - 1], qs[i + 1]);
+    const double q = polish_shifted_minimum(gap, qs[i], qs[i - 1], qs[i + 1]);
     minima.push_back({q, gap(q)});
   }
   std::sort(minima.begin(), minima.end(),
@@ -210,8 +215,10 @@ inline SideContact independent_wheel_contact(const Track& track, Side side, doub
   }
   const Minimum best = distinct.front();
   auto at_end = [&](double q) {
-    return q - lo < options.end_margin || hi - q < options.end_margin;
+    return q - range.lo < options.end_margin || range.hi - q < options.end_margin;
   };
+  const ProfileCurve& wheel = track.wheel_profile();
+  const double q_tape = track.taping_line();
   if (at_end(best.q))
     throw InputError(wheel.name(), 0,
                      "no contact for " + where + ": the smallest wheel-rail gap lies at the end " +
@@ -239,6 +246,89 @@ inline SideContact independent_wheel_contact(const Track& track, Side side, doub
   return out;
 }
 
+// The wheel and the rail of a track sampled once on one lattice of step h, for the table of
+// independent_wheels_delta_r(): with y a multiple of h the shifted wheel's scan points fall on
+// the wheel's lattice, so a scan at y costs a subtraction per point instead of two profile
+// evaluations. Rail point i is q = q0 + i h; wheel point j is s = s0 + j h with
+// s0 = q0 − q_tape + m h, so that at the shift n h rail point i meets wheel point i − m − n.
+struct GapLattice {
+  double h = 0.0, q0 = 0.0;
+  long m = 0;
+  std::vector<double> rail_z, wheel_f;  // Z_rail(q0 + i h), F(s0 + j h)
+
+  GapLattice(const Track& track, double step) : h(step), q0(track.rail().lower()) {
+    const ProfileCurve& wheel = track.wheel_profile();
+    const double base = q0 - track.taping_line();
+    m = static_cast<long>(std::ceil((wheel.lower() - base) / h - 1e-9));
+    while (base + static_cast<double>(m) * h < wheel.lower()) ++m;
+    const double s0 = base + static_cast<double>(m) * h;
+    const auto samples = [&](const ProfileCurve& curve, double origin, std::vector<double>& out) {
+      const auto n = static_cast<std::size_t>(std::floor((curve.upper() - origin) / h)) + 1;
+      std::vector<double> x(n), local(n);
+      for (std::size_t i = 0; i < n; ++i) x[i] = origin + static_cast<double>(i) * h;
+      while (!x.empty() && x.back() > curve.upper()) x.pop_back();
+      out.resize(x.size());
+      curve.values_increasing(x.data(), x.size(), local.data(), out.data());
+    };
+    samples(track.rail(), q0, rail_z);
+    samples(wheel, s0, wheel_f);
+  }
+};
+
+// independent_wheel_contact() at the shift n h of a lattice (the scan on the lattice's points).
+inline SideContact lattice_contact(const Track& track, const GapLattice& lattice, Side side,
+                                   double y, long n, const DeltaROptions& options,
+                                   std::vector<double>& qs, std::vector<double>& gs) {
+  const double shift = side == Side::kRight ? y : -y;
+  const std::string where = wheel_at(side, y);
+  const ScanRange range = scan_range(track, shift, where);
+  const long rails = static_cast<long>(lattice.rail_z.size()),
+             wheels = static_cast<long>(lattice.wheel_f.size());
+  const long offset = lattice.m + n;  // rail point i meets wheel point i − offset
+  const long first = std::max(0L, offset), last = std::min(rails - 1, wheels - 1 + offset);
+  const std::size_t count = static_cast<std::size_t>(std::max(0L, last - first + 1));
+  if (count < 21) return independent_wheel_contact(track, side, y, options);  // a coarse scan
+  qs.resize(count);
+  gs.resize(count);
+  const double r0 = track.setup().nominal_radius;
+  for (std::size_t k = 0; k < count; ++k) {
+    const long i = first + static_cast<long>(k);
+    qs[k] = lattice.q0 + static_cast<double>(i) * lattice.h;
+    gs[k] = -(lattice.wheel_f[static_cast<std::size_t>(i - offset)] + r0) -
+            lattice.rail_z[static_cast<std::size_t>(i)];
+  }
+  return contact_from_scan(track, shift, range, qs.data(), gs.data(), count, options, where);
+}
+}  // namespace detail
+
+inline SideContact independent_wheel_contact(const Track& track, Side side, double y,
+                                             const DeltaROptions& options) {
+  const double shift = side == Side::kRight ? y : -y;
+  const double q_tape = track.taping_line();
+  const ProfileCurve& wheel = track.wheel_profile();
+  const std::string where = detail::wheel_at(side, y);
+  const detail::ScanRange range = detail::scan_range(track, shift, where);
+  const double lo = range.lo, hi = range.hi;
+
+  // Dense scan: every local minimum wider than the scan step, polished.
+  // The scan evaluates both curves along increasing q (ProfileCurve::values_increasing, the
+  // same numbers as gap(q), without a segment lookup per point).
+  const int n = std::max(20, static_cast<int>(std::ceil((hi - lo) / options.scan_step)));
+  const std::size_t count = static_cast<std::size_t>(n) + 1;
+  std::vector<double> qs(count), gs(count), wheel_at(count), wheel_radius(count), rail_z(count),
+      scratch(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    qs[i] = i + 1 == count ? hi : lo + (hi - lo) * static_cast<double>(i) / n;
+    wheel_at[i] = qs[i] - shift - q_tape;  // Track::wheel_radius's argument
+  }
+  wheel.values_increasing(wheel_at.data(), count, scratch.data(), wheel_radius.data());
+  track.rail().values_increasing(qs.data(), count, scratch.data(), rail_z.data());
+  const double r0 = track.setup().nominal_radius;
+  for (std::size_t i = 0; i < count; ++i) gs[i] = -(wheel_radius[i] + r0) - rail_z[i];
+  return detail::contact_from_scan(track, shift, range, qs.data(), gs.data(), count, options,
+                                   where);
+}
+
 inline DeltaRTable independent_wheels_delta_r(const Track& left, const Track& right, double y_max,
                                               double step, const DeltaROptions& options) {
   if (!(step > 0.0) || !(y_max >= 0.0) || !std::isfinite(y_max))
@@ -261,18 +351,36 @@ inline DeltaRTable independent_wheels_delta_r(const Track& left, const Track& ri
   // One track for both sides (a symmetric pair): the left wheel at y is the right one at −y
   // (the same shift, so the same numbers), and ys is symmetric: half the contacts.
   const bool one_track = &left == &right;
+  // The points y = k · step scan on a lattice of step h = step / per_step ≤ scan_step
+  // (detail::GapLattice), the same scan resolution without evaluating the profiles at each y.
+  // ±y_max off the multiples of step, and steps much finer than the scan, scan directly.
+  const long per_step = static_cast<long>(std::ceil(step / options.scan_step - 1e-9));
+  const bool on_lattice = step >= 0.25 * options.scan_step;
+  const double h = step / static_cast<double>(per_step);
+  std::vector<detail::GapLattice> lattices;
+  if (on_lattice) {
+    lattices.emplace_back(left, h);
+    if (!one_track) lattices.emplace_back(right, h);
+  }
+  std::vector<double> qs, gs;  // the lattice scans' buffers
+  const auto contact = [&](Side side, double y) {
+    const Track& track = *tracks[index(side)];
+    const double k = std::round(y / step);
+    if (!on_lattice || static_cast<double>(k) * step != y)
+      return independent_wheel_contact(track, side, y, options);
+    const long n = (side == Side::kRight ? 1 : -1) * static_cast<long>(k) * per_step;
+    return detail::lattice_contact(track, lattices[one_track ? 0 : index(side)], side, y, n,
+                                   options, qs, gs);
+  };
   std::vector<SideContact> right_contacts;
   if (one_track)
-    for (const double y : ys)
-      right_contacts.push_back(independent_wheel_contact(right, Side::kRight, y, options));
+    for (const double y : ys) right_contacts.push_back(contact(Side::kRight, y));
   for (std::size_t i = 0; i < ys.size(); ++i) {
     const double y = ys[i];
     DeltaRPoint p;
     p.y = y;
-    p.left = one_track ? right_contacts[ys.size() - 1 - i]
-                       : independent_wheel_contact(left, Side::kLeft, y, options);
-    p.right =
-        one_track ? right_contacts[i] : independent_wheel_contact(right, Side::kRight, y, options);
+    p.left = one_track ? right_contacts[ys.size() - 1 - i] : contact(Side::kLeft, y);
+    p.right = one_track ? right_contacts[i] : contact(Side::kRight, y);
     p.r_left = p.left.rolling_radius;
     p.r_right = p.right.rolling_radius;
     p.delta_r = p.r_right - p.r_left;
@@ -283,6 +391,7 @@ inline DeltaRTable independent_wheels_delta_r(const Track& left, const Track& ri
   // neighbouring points. Bisection in y keeps the interval where the contact changes branch (the
   // end whose contact lies nearer the start's is on the start's branch); within the final
   // interval the two branches' gap difference is linear in y, and the jump is where it vanishes.
+  if (!options.locate_jumps) return table;
   const double threshold = 3.0 * step + 5e-4;
   for (std::size_t i = 0; i + 1 < table.points.size(); ++i) {
     for (const Side side : kBothSides) {
