@@ -6,6 +6,7 @@
 #include <string>
 
 #include "wheelset/contact/functions.hpp"
+#include "wheelset/en15302/delta_r.hpp"
 #include "wheelset/io/csv.hpp"
 
 namespace {
@@ -76,6 +77,35 @@ void BM_ContactFunctionTable2001S1002(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(functions.table(0.010, 1e-5));
 }
 BENCHMARK(BM_ContactFunctionTable2001S1002)->Unit(benchmark::kMillisecond);
+
+// The same table with the competing minima tracked between its points (ContactFunctionOptions::
+// tracked, as the --uncertainty replicas use it).
+void BM_ContactFunctionTable2001S1002Tracked(benchmark::State& state) {
+  ContactFunctionOptions options;
+  options.tracked = true;
+  const ContactFunctions functions(s1002().track, s1002().centred, options);
+  for (auto _ : state) benchmark::DoNotOptimize(functions.table(0.010, 1e-5));
+}
+BENCHMARK(BM_ContactFunctionTable2001S1002Tracked)->Unit(benchmark::kMillisecond);
+
+// EN 15302 Δr of S1002/UIC60 over ±10 mm every 0.1 mm: /0 the table (points on the lattice,
+// jumps bisected), /1 its points only (locate_jumps = false), /2 the same 201 points by the
+// direct scan of independent_wheel_contact() (what the table cost before the lattice).
+void BM_DeltaRTableS1002(benchmark::State& state) {
+  const Track& track = s1002().track;
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      benchmark::DoNotOptimize(independent_wheels_delta_r(track, track, 0.010, 1e-4));
+    } else if (state.range(0) == 1) {
+      benchmark::DoNotOptimize(independent_wheels_delta_r(track, track, 0.010, 1e-4,
+                                                          DeltaROptions{.locate_jumps = false}));
+    } else {
+      for (int k = -100; k <= 100; ++k)
+        benchmark::DoNotOptimize(independent_wheel_contact(track, Side::kRight, k * 1e-4));
+    }
+  }
+}
+BENCHMARK(BM_DeltaRTableS1002)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
