@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 
+#include "csv_field.hpp"
 #include "output_folder.hpp"
 #include "plots.hpp"
 #include "wheelset/error.hpp"
@@ -17,17 +18,6 @@ namespace wheelset::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A CSV field: quoted when it holds a comma, a quote or a line break.
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (const char c : s) {
-    if (c == '"') q += '"';
-    q += (c == '\n' || c == '\r') ? ' ' : c;
-  }
-  return q + "\"";
-}
 
 std::string csv_number(const nlohmann::json& v, double scale = 1.0) {
   if (!v.is_number()) return "";

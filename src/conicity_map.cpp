@@ -16,6 +16,7 @@
 
 #include <unistd.h>
 
+#include "csv_field.hpp"
 #include "output_folder.hpp"
 #include "plots.hpp"
 #include "wheelset/en15302/tsi.hpp"
@@ -230,13 +231,11 @@ std::string map_csv(const MapOptions& o, const MapResult& r) {
   if (o.tsi) s += ",wheelset";
   s += ",problem\n";
   for (const auto& p : r.points) {
-    std::string problem = p.problem;
-    std::replace(problem.begin(), problem.end(), '"', '\'');
     s += fmt::format("{:g},{:g},{:.6g},{},{},{}", p.gauge_mm, p.inclination, p.amplitude_mm,
                      std::isfinite(p.en15302) ? fmt::format("{:.6f}", p.en15302) : "",
                      p.exact_3d ? fmt::format("{:.6f}", *p.exact_3d) : "", p.jumps);
-    if (o.tsi) s += "," + p.wheelset;
-    s += ",\"" + problem + "\"\n";
+    if (o.tsi) s += "," + csv_field(p.wheelset);
+    s += "," + csv_field(p.problem) + "\n";
   }
   return s;
 }

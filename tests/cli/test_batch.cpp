@@ -13,10 +13,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../support/cli_runner.hpp"
 #include "batch_manifest.hpp"
 #include "batch_summary.hpp"
+#include "csv_field.hpp"
 #include "wheelset/error.hpp"
 
 namespace test_batch {
@@ -97,6 +99,27 @@ TEST(Manifest, ColumnsDefaultsQuotesAndRelativePaths) {
   EXPECT_FALSE(pairs[1].chainage_m.has_value());
   EXPECT_EQ(pairs[2].id, "w3@r3");  // the stems when no id is given
   EXPECT_EQ(pairs[2].index, 2u);
+}
+
+// The CSV outputs' fields (batch summaries, the conicity map: csv_field.hpp) follow RFC 4180,
+// and the manifest reader, written separately, reads them back: plain fields as they are, a
+// comma or a quote quoted (its quotes doubled), a line break as a blank.
+TEST(Manifest, CsvFieldsOfTheOutputsReadBack) {
+  using wheelset::cli::csv_field;
+  EXPECT_EQ(csv_field("plain"), "plain");
+  EXPECT_EQ(csv_field("a, b"), "\"a, b\"");
+  EXPECT_EQ(csv_field("the \"S1002\""), "\"the \"\"S1002\"\"\"");
+  const std::vector<std::string> ids{"plain", "a, b", "the \"S1002\" wheel", "two\nlines"};
+  const fs::path dir = scratch("manifest_fields");
+  std::string text = "id,wheel,rail\n";
+  for (const auto& id : ids) text += csv_field(id) + ",w.csv,r.csv\n";
+  write(dir / "pairs.csv", text);
+  const auto pairs = read_batch_manifest((dir / "pairs.csv").string(), {});
+  ASSERT_EQ(pairs.size(), ids.size());
+  EXPECT_EQ(pairs[0].id, "plain");
+  EXPECT_EQ(pairs[1].id, "a, b");
+  EXPECT_EQ(pairs[2].id, "the \"S1002\" wheel");
+  EXPECT_EQ(pairs[3].id, "two lines");
 }
 
 TEST(Manifest, ErrorsNameTheLineAndWhatToDo) {
