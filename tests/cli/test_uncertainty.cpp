@@ -131,7 +131,9 @@ TEST(Uncertainty, ReplicasAreReproducible) {
 
 // S1002 and UIC60 as an instrument records them: resampled at 0.2 mm, noise of σ = 5 µm
 // (independent seeds for wheel and rail), written as CSV files.
-std::pair<std::string, std::string> measured_pair(std::uint64_t seed) {
+std::pair<std::string, std::string> measured_pair(std::uint64_t seed,
+                                                  const std::string& wheel_name = "S1002",
+                                                  const std::string& rail_name = "UIC60") {
   const auto folder = std::filesystem::temp_directory_path() /
                       ("wheelset_uncertainty_" + std::to_string(::getpid()));
   std::filesystem::create_directories(folder);
@@ -148,8 +150,8 @@ std::pair<std::string, std::string> measured_pair(std::uint64_t seed) {
     write_profile(path, p, kind, ProfileFormat::kCsv);
     return path.string();
   };
-  return {one(kProfiles + "/S1002.csv", ProfileKind::kWheel, seed),
-          one(kProfiles + "/UIC60.csv", ProfileKind::kRail, 1'000'000 + seed)};
+  return {one(kProfiles + "/" + wheel_name + ".csv", ProfileKind::kWheel, seed),
+          one(kProfiles + "/" + rail_name + ".csv", ProfileKind::kRail, 1'000'000 + seed)};
 }
 
 // No missed jumps on measured profiles at the default smoothing: the competing-contact check
@@ -180,6 +182,26 @@ TEST(MeasuredOrbits, NoMissedJumpsAtTheDefaultSmoothing) {
       std::filesystem::remove(rail);
     }
   }
+}
+
+// The EN 15302 reference wheels A, B, H and I on rail A as an instrument records them (0.2 mm,
+// σ = 5 µm, seeds 1 … 3), at 1:40 and 1:20: every orbit of the default backbone closes with
+// every jump located (with `perturb`, seeds 1 … 6: 336 orbits).
+TEST(MeasuredOrbits, En15302PairsHaveNoMissedJumps) {
+  for (const char* wheel : {"A", "B", "H", "I"})
+    for (const double inclination : {40.0, 20.0})
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        const auto [w, r] =
+            measured_pair(seed, std::string("EN15302_Wheel") + wheel, "EN15302_RailA");
+        Options o;
+        o.uncertainty = 0;
+        o.inclination = inclination;
+        expect_every_orbit_closes(run(w, r, o), std::string("wheel ") + wheel + " seed " +
+                                                    std::to_string(seed) +
+                                                    " at 1:" + std::to_string(int(inclination)));
+        std::filesystem::remove(w);
+        std::filesystem::remove(r);
+      }
 }
 
 // The bundled measured samples: the MiniProf pair at 1:40 and 1:20 (before the fold search, its
