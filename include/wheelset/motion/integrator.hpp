@@ -221,6 +221,7 @@ class KinematicIntegrator {
       : solver_(std::move(geometry), solver_options),
         options_(options),
         tracker_(solver_.geometry(), options_.global, options_.tracker),
+        start_tracker_(solver_.geometry(), options_.global, options_.tracker),
         tolerance_(solver_options.tolerance),
         mirror_symmetric_(mirror_symmetric(solver_.geometry())),
         cvode_(3, &KinematicIntegrator::rhs, this) {
@@ -335,7 +336,8 @@ class KinematicIntegrator {
   }
 
   // The true contact at the start of an orbit: continued from the centred state in small steps,
-  // with the global check after each (switching to a competing contact that would penetrate).
+  // with the global check after each (switching to a competing contact that would penetrate):
+  // a ContactTracker along the path, the same minima as a whole-wheel check at each state.
   // Not ContactFunctions' continuation (contact/functions.hpp), although both continue along y
   // with a global check, a jump guess and step halving: the start states, and so every orbit,
   // depend on how this one differs. Here the step (start_step) halves after a failure, down to
@@ -369,6 +371,23 @@ class KinematicIntegrator {
       return kind == AmplitudeKind::kLateral ? solver_.solve_at_lateral(a, 0.0, guess)
                                              : solver_.solve_at_lateral(0.0, a, guess);
     };
+    // The global check along the path: a ContactTracker, as along an orbit (the same minima
+    // below its threshold, bounded from state to state), reset at the path's first state and at
+    // every switch. Its bound holds over any sequence of states, the rejected trials too; the
+    // step at most doubles, so the next step's bound is within 4 times this one's.
+    const auto penetrating = [&](const ContactState& st, bool fresh) {
+      if (fresh)
+        start_tracker_.reset(st);
+      else
+        start_tracker_.update(st, 4.0);
+      std::array<CompetingContact, 2> cc{};
+      for (const Side side : kBothSides) {
+        const TrackedMinimum m = start_tracker_.lowest(st, side);
+        if (m.found) cc[index(side)] = {true, m.chi, m.delta, m.gap};
+      }
+      return lowest_side(cc, [](const CompetingContact& c) { return c.gap < -1e-12; });
+    };
+    if (s.ok() && !one_branch) start_tracker_.reset(s);
     while (s.ok() && std::abs(at) < std::abs(amplitude)) {
       const bool last_step = std::abs(amplitude - at) <= std::abs(step);
       if (last_step && std::abs(at) > std::abs(path.at))
@@ -398,11 +417,9 @@ class KinematicIntegrator {
       }
       // The global check: switch to a competing contact that would penetrate.
       for (int round = 0; round < 4 && next.ok() && !one_branch; ++round) {
-        auto cc = competing_contacts(solver_.geometry(), next, options_.global);
-        const std::optional<Side> side =
-            lowest_side(cc, [](const CompetingContact& c) { return c.gap < -1e-12; });
+        const std::optional<Side> side = penetrating(next, round > 0);
         if (!side) break;
-        cc = competing_contacts(solver_.geometry(), next, options_.global.fine());
+        const auto cc = competing_contacts(solver_.geometry(), next, options_.global.fine());
         if (options_.jumps_end_orbit) {  // no switch: the orbit ends here
           if (stop) *stop = second_contact(next, *side, cc[index(*side)], 0.0, true);
           return next;
@@ -1302,11 +1319,12 @@ class KinematicIntegrator {
 
   ContactSolver solver_;
   IntegratorOptions options_;
-  ContactTracker tracker_;        // competing minima of both sides (the gap events)
-  double tolerance_;              // the contact solver's
-  bool mirror_symmetric_;         // both sides' profiles alike (mirror_symmetric())
-  detail::CvodeWorkspace cvode_;  // owns every CVODE resource
-  ContactState current_;          // warm start of every contact solve (the current branch)
+  ContactTracker tracker_;                // competing minima of both sides (the gap events)
+  mutable ContactTracker start_tracker_;  // the same along the start path (continue_to_start)
+  double tolerance_;                      // the contact solver's
+  bool mirror_symmetric_;                 // both sides' profiles alike (mirror_symmetric())
+  detail::CvodeWorkspace cvode_;          // owns every CVODE resource
+  ContactState current_;                  // warm start of every contact solve (the current branch)
   long rhs_failures_ = 0;
   long scan_base_ = 0;  // tracker_.full_scans() at the start of the orbit
   Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> chord_;  // solve_state()'s LU
