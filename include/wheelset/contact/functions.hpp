@@ -246,7 +246,7 @@ class ContactFunctions {
   }
 
   // How a continuation checks for competing contacts at its accepted states: the whole-wheel
-  // check (competing_contacts()), or a ContactTracker kept at the last accepted state, whose
+  // check (competing_contacts()), or a ContactTracker updated at every state solved, whose
   // bound of the next step is this step's times step / (this step's lateral move), doubled.
   struct Continuation {
     ContactTracker* tracker = nullptr;
@@ -260,12 +260,7 @@ class ContactFunctions {
     if (path.tracker == nullptr) return competing_contacts(solver_.geometry(), to, options_.global);
     const double moved = std::abs(to.lateral() - from.lateral());
     path.tracker->update(to, std::min(1e6, 2 * path.step / std::max(moved, 1e-12)));
-    std::array<CompetingContact, 2> out{};
-    for (const Side side : kBothSides) {
-      const TrackedMinimum m = path.tracker->lowest(to, side);
-      if (m.found) out[index(side)] = {true, m.chi, m.delta, m.gap};
-    }
-    return out;
+    return path.tracker->competing(to);
   }
 
   // advance() with step subdivision: where the contact moves fast across the profile (flange

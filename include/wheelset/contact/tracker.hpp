@@ -186,6 +186,17 @@ class ContactTracker {
     return best;
   }
 
+  // lowest() of both sides as the whole-wheel check reports them (competing_contacts(): not
+  // found where no minimum is followed).
+  std::array<CompetingContact, 2> competing(const ContactState& s) const {
+    std::array<CompetingContact, 2> out{};
+    for (const Side side : kBothSides) {
+      const TrackedMinimum m = lowest(s, side);
+      if (m.found) out[index(side)] = {true, m.chi, m.delta, m.gap};
+    }
+    return out;
+  }
+
   // The gap G of `side` at the pose of s and the wheel point (χ, δ), with its gradient and
   // Hessian in (χ, δ), from the exact profile derivatives. Not valid off the profiles.
   struct GapDerivatives {
@@ -491,9 +502,11 @@ class ContactTracker {
     const Frame f(pose_of(s, d.side));
     d.refreshed.clear();
     for (std::size_t b = 0; b < d.blocks.size(); ++b) {
-      for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k)
+      Block& summary = start_summary(d, b);
+      for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k) {
         refresh(d, f, k);
-      summarise(d, b);
+        summarise(d, k, summary);
+      }
     }
   }
 
@@ -511,6 +524,7 @@ class ContactTracker {
   // Evaluates again the points of block b that the bound asks for, and summarises the block.
   void examine(SideGrid& d, const Frame& f, std::size_t b) {
     const double next_lateral = 2 * growth_ * d.step.lateral;
+    Block& summary = start_summary(d, b);
     for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k) {
       const double since_vertical = d.total_vertical - d.at_vertical[k],
                    since_lateral = d.total_lateral - d.at_lateral[k], S = d.slope[k];
@@ -522,24 +536,28 @@ class ContactTracker {
           d.value[k] - (since_vertical + S * since_lateral) <
               options_.track + 2 * growth_ * d.step.at(S))
         refresh(d, f, k);
+      summarise(d, k, summary);
     }
-    summarise(d, b);
   }
 
-  void summarise(SideGrid& d, std::size_t b) {
+  // The summary of block b, emptied at the running totals, for summarise() to fill point by point.
+  static Block& start_summary(SideGrid& d, std::size_t b) {
     Block& s = d.blocks[b];
     s = Block{};
     s.at_vertical = d.total_vertical;
     s.at_lateral = d.total_lateral;
     s.lowest = std::numeric_limits<double>::infinity();
-    for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k) {
-      const double since_vertical = d.total_vertical - d.at_vertical[k],
-                   since_lateral = d.total_lateral - d.at_lateral[k];
-      s.lowest = std::min(s.lowest, d.value[k] - (since_vertical + d.slope[k] * since_lateral));
-      s.slope = std::max(s.slope, d.slope[k]);
-      s.since_lateral = std::max(s.since_lateral, since_lateral);
-      if (d.off_rail[k] > 0) s.off_rail = std::min(s.off_rail, d.off_rail[k] - since_lateral);
-    }
+    return s;
+  }
+
+  // Adds grid point k, as it is now, to the summary s of its block.
+  static void summarise(const SideGrid& d, std::size_t k, Block& s) {
+    const double since_vertical = d.total_vertical - d.at_vertical[k],
+                 since_lateral = d.total_lateral - d.at_lateral[k];
+    s.lowest = std::min(s.lowest, d.value[k] - (since_vertical + d.slope[k] * since_lateral));
+    s.slope = std::max(s.slope, d.slope[k]);
+    s.since_lateral = std::max(s.since_lateral, since_lateral);
+    if (d.off_rail[k] > 0) s.off_rail = std::min(s.off_rail, d.off_rail[k] - since_lateral);
   }
 
   // Picks the grid minima below the threshold (lowest kTracked) and polishes them, warm-started

@@ -380,12 +380,8 @@ class KinematicIntegrator {
         start_tracker_.reset(st);
       else
         start_tracker_.update(st, 4.0);
-      std::array<CompetingContact, 2> cc{};
-      for (const Side side : kBothSides) {
-        const TrackedMinimum m = start_tracker_.lowest(st, side);
-        if (m.found) cc[index(side)] = {true, m.chi, m.delta, m.gap};
-      }
-      return lowest_side(cc, [](const CompetingContact& c) { return c.gap < -1e-12; });
+      return lowest_side(start_tracker_.competing(st),
+                         [](const CompetingContact& c) { return c.gap < -1e-12; });
     };
     if (s.ok() && !one_branch) start_tracker_.reset(s);
     while (s.ok() && std::abs(at) < std::abs(amplitude)) {
