@@ -1,13 +1,15 @@
 // wheelset-profiles — writes the standard profiles of include/wheelset/standard_profiles.hpp as
 // CSV files (mm), sampled at <= 0.1 mm along the curve with every section junction included.
 //
-//   wheelset-profiles [--out DIR] [--rail-layout 10.5|10.228]
+//   wheelset-profiles [--out DIR] [--rail-layout 10.5|10.228] [--no-breaks]
 //
 // Writes into DIR (default `profiles`): S1002.csv (S1002Wheel's default variant: the published
 // sections with their two value jumps replaced by C4 blends, see standard_profiles.hpp; the CSV
 // notes say where and by how much), UIC60.csv (60E1, the layout chosen with --rail-layout,
-// default 10.5), UIC60_10228.csv (60E1, the ±10.228 layout), UIC54.csv, 60E2.csv (with its
-// breaks, wheelset/profile/en13674.hpp), EN15302_WheelA/B/H/I.csv (EN 15302:2008),
+// default 10.5), UIC60_10228.csv (60E1, the ±10.228 layout), UIC54.csv, 60E2.csv
+// (wheelset/profile/en13674.hpp), these with their curvature breaks (a spline is split there,
+// C1, instead of ringing across the jump of the curvature; --no-breaks leaves them out but for
+// 60E2), EN15302_WheelA/B/H/I.csv (EN 15302:2008),
 // EN15302_WheelC.csv (new in EN 15302:2021) and EN15302_RailA.csv. The output
 // depends on nothing but the definitions (no date, no path), so the committed profiles/ can be
 // checked against a fresh run.
@@ -37,14 +39,14 @@ namespace {
 namespace standard = wheelset::standard;
 
 const char* const kUsage =
-    "usage: wheelset-profiles [--out DIR] [--rail-layout 10.5|10.228] [--with-breaks]\n"
+    "usage: wheelset-profiles [--out DIR] [--rail-layout 10.5|10.228] [--no-breaks]\n"
     "  --out DIR            output directory (default: profiles); created if missing\n"
     "  --rail-layout L      60E1 crown layout of UIC60.csv: R300/R80 junction at +-10.5 mm\n"
     "                       (default; EN 15302 rail A, Manchester benchmark) or +-10.228 mm\n"
     "                       (EN 13674-1:2017 transcription). UIC60_10228.csv always has 10.228.\n"
-    "  --with-breaks        S1002, 60E1 and 54E1 with their curvature breaks too (as 60E2 has\n"
-    "                       them): a spline of the points is split there (issue 15; the bundled\n"
-    "                       files are still written without them).\n";
+    "  --no-breaks          S1002, 60E1 and 54E1 without their curvature breaks (a single C4\n"
+    "                       spline, which rings at the junctions: for comparisons only; the\n"
+    "                       bundled files carry the breaks).\n";
 
 std::string junction_list(const standard::AnalyticProfile& p) {
   std::ostringstream out;
@@ -72,7 +74,7 @@ const std::string kRailColumns =
     "Columns: y_mm = lateral, positive toward the field side (gauge side at negative y); z_mm = "
     "vertical, up; origin on the rail's axis at the top of the head. Units mm.";
 
-bool g_with_breaks = false;  // --with-breaks: S1002, 60E1 and 54E1 with their breaks
+bool g_with_breaks = true;  // --no-breaks: S1002, 60E1 and 54E1 without their breaks
 
 void write_wheel(const std::filesystem::path& file, const standard::AnalyticProfile& p,
                  const std::string& what, const std::string& definition,
@@ -166,8 +168,8 @@ int run(int argc, char** argv) {
       std::fprintf(stderr, "wheelset-profiles: %s needs a value\n%s", arg.c_str(), kUsage);
       return 2;
     }
-    if (arg == "--with-breaks") {
-      g_with_breaks = true;
+    if (arg == "--no-breaks") {
+      g_with_breaks = false;
     } else if (arg == "--out") {
       out = argv[++i];
     } else if (arg == "--rail-layout") {

@@ -98,8 +98,10 @@ def test_poses_agree_with_the_table(s1002_uic60, s1002_uic60_contact):
 
 def test_pose_beyond_the_flange_raises_computation_error(s1002_uic60, s1002_uic60_contact):
     f = wk.ContactFunctions(s1002_uic60, s1002_uic60_contact)
-    with pytest.raises(wk.ComputationError, match="contact at y = 30.000000 mm") as info:
-        f.at_poses(0.03)
+    # The flange tip rides over the rail head up to y = 53.7 mm; beyond, no point of the wheel
+    # touches the rail.
+    with pytest.raises(wk.ComputationError, match="contact at y = 60.000000 mm.*no contact") as info:
+        f.at_poses(0.06)
     assert isinstance(info.value, RuntimeError)
 
 

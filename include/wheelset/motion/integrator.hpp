@@ -599,26 +599,58 @@ class KinematicIntegrator {
   // steps are long): the contact point moved farther than a continuous branch moves in one
   // trial step. Rejected like a failed solve, so CVODE shortens the step and the jump (an event,
   // or the tracker's located crossing) is found where it happens.
-  // The allowance: kBranchJump, or ten times the move at the contact point's speed over the
+  // The allowance: kBranchJump (at most the scan step), or ten times the move at the contact point's speed over the
   // last plain step (chi_rate_) in the step being tried (the local polynomial models slide the
   // contact tens of millimetres per period).
   bool left_branch(const ContactState& s) const {
-    if (!options_.detect_jumps) return false;
     double h = 0.0;
     CVodeGetCurrentStep(cvode_.memory(), &h);
-    const double allowed = std::max(kBranchJump, 10 * chi_rate_ * std::abs(h));
+    return left_branch(s, current_, h);
+  }
+  // The same test of s against the contact `from`, a time h earlier.
+  bool left_branch(const ContactState& s, const ContactState& from, double h) const {
+    if (!options_.detect_jumps) return false;
+    const double jump = std::min(kBranchJump, options_.global.scan_step);
+    const double allowed = std::max(jump, 10 * chi_rate_ * std::abs(h));
     for (const Side side : kBothSides) {
-      if (!(std::abs(s.chi(side) - current_.chi(side)) > allowed)) continue;
+      if (!(std::abs(s.chi(side) - from.chi(side)) > allowed)) continue;
       // Left only if the followed minimum still exists next to where it was (a fast slide of
       // the contact along its own branch, or the end of the branch at a fold, polishes onto the
       // new contact or finds nothing).
-      const TrackedMinimum m = tracker_.polish(s, side, current_.chi(side), current_.delta(side));
-      if (m.found && std::abs(m.chi - current_.chi(side)) < kBranchJump &&
+      const TrackedMinimum m = tracker_.polish(s, side, from.chi(side), from.delta(side));
+      if (m.found && std::abs(m.chi - from.chi(side)) < kBranchJump &&
           std::abs(m.chi - s.chi(side)) >= options_.global.exclusion)
         return true;
-      if (std::abs(s.chi(side) - current_.chi(side)) > kFarJump) return true;
+      if (std::abs(s.chi(side) - from.chi(side)) > kFarJump) return true;
     }
     return false;
+  }
+
+  // The contact at the end (t, u) of an accepted step. It is solved from the warm start of the
+  // root function or of CVODE's last trial, which in a nearly conformal valley can converge to
+  // another minimum than the followed contact, although every trial of the step stayed on the
+  // branch (the rhs rejects those that do not). Such a state (left_branch() against the step's
+  // start) is solved again by continuation along CVODE's interpolant from the step's start, so
+  // that the contact stays on its branch and a jump to the other minimum is found where it
+  // happens (an event or a located crossing), not switched back as a missed one (S1002/UIC60
+  // with σ = 5 µm, seed 6, 1:40, 6 mm: two such states, at a dent 0.37 mm beside the contact
+  // within 2 nm). The state is unchanged where the continuation fails.
+  ContactState end_of_step_state(double t_before, double t, double* u, ContactState s) {
+    if (!options_.detect_jumps || !s.ok() || !(t > t_before) ||
+        !left_branch(s, accepted_, t - t_before))
+      return s;
+    constexpr int kPieces = 8;
+    ContactState followed = accepted_;
+    for (int k = 1; k <= kPieces; ++k) {
+      const double tau = k == kPieces ? t : t_before + (t - t_before) * k / kPieces;
+      if (CVodeGetDky(cvode_.memory(), tau, 0, cvode_.state()) < 0) break;
+      const ContactState next = solve_state(u[0], u[1], followed);
+      if (!next.ok()) break;
+      followed = next;
+      if (k == kPieces) return followed;
+    }
+    CVodeGetDky(cvode_.memory(), t, 0, cvode_.state());
+    return s;
   }
 
   static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
@@ -722,7 +754,8 @@ class KinematicIntegrator {
   // root (at a two-point contact the pose does not move, so nothing else can put it there).
   static constexpr double kCascadeDepth = 1e-8;
   // [m] A contact point that moves this far in one trial step has left its branch (the grid
-  // step of the tracker's scan: a continuous branch moves far less between the steps).
+  // step of the tracker's scan, finer on smoothed measured profiles: a continuous branch moves
+  // far less between the steps).
   static constexpr double kBranchJump = 1e-3;
   // [m] Farther than this in one trial step, a solve has left the branch whatever the polish
   // from the old point finds (the flat flange-root valley of S1002 on 60E1: 4 mm).
@@ -802,9 +835,11 @@ class KinematicIntegrator {
         break;
       }
       // The root function has usually just solved this state from the same warm start.
-      ContactState s = options_.detect_jumps && root_key_[0] == u[0] && root_key_[1] == u[1]
-                           ? root_state_
-                           : solve_state(u[0], u[1], current_);
+      ContactState s = end_of_step_state(
+          t_before, t, u,
+          options_.detect_jumps && root_key_[0] == u[0] && root_key_[1] == u[1]
+              ? root_state_
+              : solve_state(u[0], u[1], current_));
       if (s.ok()) current_ = s;
       if (flag == CV_ROOT_RETURN) {
         bool half_period = false;

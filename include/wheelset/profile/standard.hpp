@@ -261,8 +261,8 @@ class AnalyticProfile {
   // lateral strictly increasing. Arcs are divided in equal angles, straight lines in equal
   // lengths, polynomials and blends in equal arc lengths (Gauss-Legendre quadrature and Newton
   // inversion).
-  // with_breaks: the points' breaks are the curvature_breaks() (off by default: the bundled
-  // profiles/ are written without them, see README "Known limits").
+  // with_breaks: the points' breaks are the curvature_breaks(), where a spline of the points is
+  // split (the bundled S1002, 60E1, 54E1 and 60E2 files carry them; off by default).
   ProfilePoints sample(double max_step_m = 1e-4, bool with_breaks = false) const {
     if (!(max_step_m > 0.0) || !std::isfinite(max_step_m))
       throw InputError(name_ + ": sample step must be a positive length in metres");
