@@ -279,7 +279,8 @@ Orbit local_orbit(const Result& res, LocalSpecification& spec,
                   "; {}={:g} m: widen it (--local \"...,{}={:g}\") or follow the paper's "
                   "model on one contact branch (--single-branch)",
                   key, extent, key, std::min(std::ceil(extent * 150) / 100, spec.d));
-  } else if (orbit.stop.reason == OrbitEnd::kSecondContact) {
+  } else if (orbit.stop.reason == OrbitEnd::kSecondContact ||
+             orbit.stop.reason == OrbitEnd::kOverlap) {
     orbit.message +=
         "; the local functions touch the rail a second time (their far parts are no profile): "
         "--single-branch follows the paper's model on one branch";

@@ -36,6 +36,17 @@ inline ContactGeometry knife_edge(double h = 0.05) {
       ProfileCurve(CircularArc::through_origin(h, -1e-6), -4e-7, 4e-7, "knife"));
 }
 
+// A wheel that curls down below a rail cut short: c_w = h χ + 2.5 χ² − 12500 χ⁴ (c2 = 5,
+// c4 = −3e5) on a crown c_r = h γ (c2 = 0) on |γ| ≤ rail_extent. At the centred pose the gap
+// G(χ) = c_w(χ) − c_r(χ) = 2.5 χ² − 12500 χ⁴ rises to 125 µm at |χ| = 10 mm, falls through zero
+// at |χ| = √2 · 10 mm and keeps falling to the rail's end: with rail_extent = 20 mm the wheel
+// overlaps the rail by up to 1 mm where the gap has no local minimum on the profiles.
+inline ContactGeometry wheel_over_short_rail(double rail_extent = 0.02, double h = 0.05) {
+  return ContactGeometry::local(
+      0.46, 0.75, ProfileCurve(TaylorPolynomial{{0, h, 5.0, 0, -3e5}}, -0.05, 0.05, "curled wheel"),
+      ProfileCurve(Line{0.0, h}, -rail_extent, rail_extent, "short rail"));
+}
+
 // The bundled S1002 wheel on the bundled UIC60 rail, TrackSetup's defaults.
 inline ContactGeometry s1002_uic60() {
   const std::string dir = WHEELSET_PROFILE_DIR;

@@ -102,4 +102,31 @@ TEST(ContactTracker, EveryStepConfigurationGivesTheSameEventGaps) {
   EXPECT_LE(bounded.full_scans(), reference.full_scans());
 }
 
+TEST(ContactTracker, OverlapWithoutAMinimumIsReported) {
+  // test_support::wheel_over_short_rail(): at the centred pose the gap is the closed form
+  // G(χ) = 2.5 χ² − 12500 χ⁴ at δ = 0, negative for √2 · 10 mm < |χ| ≤ 20 mm (the rail's end),
+  // with no local minimum there. A rail ending at 12 mm has no overlap.
+  const auto gap = [](double chi) { return 2.5 * chi * chi - 12500 * std::pow(chi, 4); };
+  for (const double extent : {0.02, 0.012}) {
+    const ContactGeometry g = test_support::wheel_over_short_rail(extent);
+    const ContactState s = ContactSolver(g).solve_at_lateral(0.0, 0.0);
+    ASSERT_TRUE(s.ok());
+    ContactTracker tracker(g, GlobalCheckOptions{});
+    tracker.reset(s);
+    for (const Side side : kBothSides) {
+      const TrackedMinimum m = tracker.overlap(s, side, 1e-6);
+      EXPECT_FALSE(tracker.lowest(s, side).gap < -1e-6) << "no minimum penetrates";
+      if (extent == 0.012) {
+        EXPECT_FALSE(m.found) << "side " << index(side);
+        continue;
+      }
+      ASSERT_TRUE(m.found) << "side " << index(side);
+      EXPECT_NEAR(std::abs(m.chi), extent, 1e-6);  // the deepest point: the rail's end
+      EXPECT_NEAR(m.delta, 0.0, 1e-12);
+      EXPECT_NEAR(m.gap, gap(m.chi), 1e-12);
+      EXPECT_NEAR(m.gap, gap(extent), 1e-8);  // −1 mm
+    }
+  }
+}
+
 }  // namespace test_contact_tracker

@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -247,6 +248,24 @@ TEST(Integrator, FoldFunctionIsTheCurvatureOfTheCircleMinimumGap) {
                   index(side), fold, second, solver.gap_curvature(s, side));
     }
   }
+}
+
+TEST(Integrator, AnOverlapWithoutAMinimumStopsTheOrbit) {
+  // The wheel overlaps the short rail of test_support::wheel_over_short_rail() where the gap
+  // has no minimum on the profiles (test_contact_tracker.cpp checks the overlap itself): the
+  // orbit must not go on with the wheel inside the rail, and the message says where and why.
+  KinematicIntegrator integrator(test_support::wheel_over_short_rail(0.02), IntegratorOptions{});
+  const Orbit o = integrator.orbit(1e-4, AmplitudeKind::kLateral);
+  EXPECT_FALSE(o.ok);
+  EXPECT_EQ(o.stop.reason, OrbitEnd::kOverlap);
+  EXPECT_NE(o.message.find("overlaps its rail by"), std::string::npos) << o.message;
+  EXPECT_NE(o.message.find("the rail profile ends at"), std::string::npos) << o.message;
+  EXPECT_LT(o.stop.competing_gap, -0.5e-3);
+  // A rail ending at 12 mm has no overlap: the orbit closes.
+  KinematicIntegrator clear(test_support::wheel_over_short_rail(0.012), IntegratorOptions{});
+  const Orbit c = clear.orbit(1e-4, AmplitudeKind::kLateral);
+  EXPECT_TRUE(c.ok) << c.message;
+  EXPECT_EQ(c.stop.reason, OrbitEnd::kNone);
 }
 
 TEST(Integrator, UnrolledLuSolveEqualsEigens) {

@@ -232,16 +232,18 @@ TEST(IntegratorLocalModel, DefaultDomainsEndTheOrbitWhereTheContactLeavesThem) {
 
 TEST(IntegratorLocalModel, SecondContactEndsTheOrbit) {
   // On wider domains (|χ| ≤ 120 mm, |γ| ≤ 80 mm) the far parts of the quartics reach each other:
-  // the left wheel at χ ≈ −113 mm comes down onto the end of the rail's domain. With
-  // jumps_end_orbit that ends the orbit. Reference: a brute-force scan of the gap over the left
+  // the left wheel at χ ≈ −113 mm comes down onto the end of the rail's domain, where the gap
+  // has no minimum (its valley's bottom lies beyond the rail's end): an overlap, which ends the
+  // orbit whatever jumps_end_orbit says. Reference: a brute-force scan of the gap over the left
   // wheel (10 µm in χ, the lowest point of each wheel circle by golden section in δ) at the
   // reported pose finds a point away from the contact that touches or penetrates.
   const ContactGeometry g = paper_polynomials(0.12, 0.08);
   KinematicIntegrator it(g, default_local());
   const Orbit o = it.orbit(0.02, AmplitudeKind::kYaw);
   ASSERT_FALSE(o.ok);
-  ASSERT_EQ(o.stop.reason, OrbitEnd::kSecondContact) << o.message;
-  EXPECT_TRUE(mentions(o.message, "second contact")) << o.message;
+  ASSERT_EQ(o.stop.reason, OrbitEnd::kOverlap) << o.message;
+  EXPECT_TRUE(mentions(o.message, "overlaps its rail")) << o.message;
+  EXPECT_TRUE(mentions(o.message, "the rail profile ends at -80 mm")) << o.message;
   EXPECT_FALSE(mentions(o.message, "CVODE")) << o.message;
   EXPECT_TRUE(o.jumps.empty());
 

@@ -265,21 +265,35 @@ TEST(IntegratorStandard, S1002NarrowFlangeFaceValleysAreFoundByTheEvents) {
   }
 }
 
-// S1002 on 60E1 sampled from their definitions with their breaks (the splines split at the
-// curvature jumps, as the bundled files will be: issue 15), at 1:40 and 1:20. Every jump must be
-// an event or a crossing located inside its step (missed_jumps = 0), and the orbit must close to
-// 1e-9 at rtol 1e-11 (the closure follows the tolerance: 1e-9 at 1e-10 for the largest
-// amplitudes). The amplitudes include the three cases that failed before: 6.3 mm at 1:40 (the
-// contact solve slid to another minimum of the conformal flange-root valley inside a step), 7.05
-// and 9.05 mm at 1:20 (a minimum born inside a step under the one whose root fired: switched
-// late at the root, closure 1e-5) and 12.3 mm at 1:20 (grid points over the rail's end not
-// re-evaluated: a penetration found after the step). Independent check: the whole-wheel global
-// check at every fifth recorded state finds no competing contact below -1e-9 m.
+// The bundled S1002 on 60E1 (UIC60.csv), which carry their breaks (the splines split at the
+// curvature jumps: issue 15), at 1:40 and 1:20. Every jump must be an event or a crossing
+// located inside its step (missed_jumps = 0), and the orbit must close to 1e-9 at rtol 1e-11 (the
+// closure follows the tolerance: 1e-9 at 1e-10 for the largest amplitudes). The amplitudes
+// include the cases that failed before: 6.3 mm at 1:40 (the contact solve slid to another
+// minimum of the conformal flange-root valley inside a step), 7.05 and 9.05 mm at 1:20 (a
+// minimum born inside a step under the one whose root fired: switched late at the root, closure
+// 1e-5), 12.3 mm at 1:20 (grid points over the rail's end not re-evaluated: a penetration found
+// after the step) and 12.15 and 12.2 mm at 1:20 (the flange-face minimum against the lower end
+// of the 60E1 flank, whose circle's lowest point lies on the rail while the point at the
+// contact's δ does not: the scans took it for off the rail until it penetrated). Independent
+// check: the whole-wheel global check at every fifth recorded state finds no competing contact
+// below -1e-9 m. scripts/orbit-sweep runs every 0.05 mm from 0.05 to 12.5 mm.
 ContactGeometry s1002_60e1_with_breaks(double inclination) {
   TrackSetup setup;
   setup.rail_inclination = inclination;
-  const Track track(ProfileCurve::from_points(standard::S1002Wheel().sample(1e-4, true)),
-                    ProfileCurve::from_points(standard::Rail60E1().sample(1e-4, true)), setup);
+  const std::string dir = WHEELSET_PROFILE_DIR;
+  const ProfilePoints wheel = read_profile_csv(dir + "/S1002.csv"),
+                      rail = read_profile_csv(dir + "/UIC60.csv");
+  // The files' breaks are the definitions' curvature breaks.
+  const auto near = [](const std::vector<double>& a, const std::vector<double>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (std::abs(a[i] - b[i]) > 1e-12) return false;
+    return true;
+  };
+  EXPECT_TRUE(near(wheel.breaks, standard::S1002Wheel().curvature_breaks()));
+  EXPECT_TRUE(near(rail.breaks, standard::Rail60E1().curvature_breaks()));
+  const Track track(ProfileCurve::from_points(wheel), ProfileCurve::from_points(rail), setup);
   return symmetric_geometry(find_centred_contact(track));
 }
 
@@ -291,7 +305,7 @@ TEST(IntegratorStandard, ProfilesWithBreaksEveryJumpAnEvent) {
     std::vector<double> amplitudes_mm;
   };
   for (const Case& c : {Case{1.0 / 40, {0.05, 1.0, 4.0, 6.3, 6.55, 8.3, 12.5}},
-                        Case{1.0 / 20, {0.5, 3.0, 7.05, 9.05, 12.3}}}) {
+                        Case{1.0 / 20, {0.5, 3.0, 7.05, 9.05, 12.15, 12.2, 12.3}}}) {
     KinematicIntegrator it(s1002_60e1_with_breaks(c.inclination), options);
     for (const double a_mm : c.amplitudes_mm) {
       SCOPED_TRACE(std::to_string(a_mm) + " mm at 1:" + std::to_string(1 / c.inclination));

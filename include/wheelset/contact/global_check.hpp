@@ -34,7 +34,30 @@ class SideGap {
         sigma_(lateral_sign(side)),
         pose_(s.yaw, s.roll, s.lateral(), s.vertical()) {}
 
-  double operator()(double chi, double delta) const {
+  double operator()(double chi, double delta) const { return gap(chi, delta, false); }
+
+  // The smallest gap of the wheel circle χ over δ, and where: δ = 0 by symmetry when ψ = 0, else
+  // the vertex of a parabola through three δ samples about `delta_guess`. The samples may lie
+  // beyond the rail's ends, where the rail is continued by its end tangent; the vertex must lie
+  // above the rail. (Under yaw a circle's lowest point lies up to a millimetre beside the point
+  // at the contact's δ: on the S1002 flange face against the lower end of the 60E1 flank at 1:20,
+  // 12.15 mm, the circle minimum is on the rail while the point at the contact's δ is not.)
+  std::pair<double, double> circle(double chi, double delta_guess) const {
+    if (s_.yaw == 0.0) return {(*this)(chi, 0.0), 0.0};
+    const double step = 0.02;
+    const double gm = gap(chi, delta_guess - step, true), g0 = gap(chi, delta_guess, true),
+                 gp = gap(chi, delta_guess + step, true);
+    const double curvature = gp - 2 * g0 + gm;
+    if (!(curvature > 0) || !std::isfinite(curvature))
+      return {(*this)(chi, delta_guess), delta_guess};
+    const double delta = delta_guess + step * 0.5 * (gm - gp) / curvature;
+    return {(*this)(chi, delta), delta};
+  }
+
+ private:
+  // G(χ, δ); where no rail lies below the point, +∞, or with `extended` the gap to the rail's
+  // end tangent continued.
+  double gap(double chi, double delta, bool extended) const {
     const std::size_t k = index(side_);
     const double a = -g_.r + g_.wheel[k].value(chi);
     const bool bottom = delta == 0.0;
@@ -43,25 +66,12 @@ class SideGap {
     const double wy = w[1], wz = w[2];
     const LocalProfile& rail = g_.rail[k];
     const double gamma = sigma_ * wy - g_.d;
-    if (!(gamma >= rail.lower() && gamma <= rail.upper()))
-      return std::numeric_limits<double>::infinity();  // no rail below this point
-    return wz - (-g_.r + rail.value(gamma));
+    if (gamma >= rail.lower() && gamma <= rail.upper()) return wz - (-g_.r + rail.value(gamma));
+    if (!extended) return std::numeric_limits<double>::infinity();  // no rail below this point
+    const double end = gamma < rail.lower() ? rail.lower() : rail.upper();
+    return wz - (-g_.r + rail.value(end) + rail.derivative(end, 1) * (gamma - end));
   }
 
-  // The smallest gap of the wheel circle χ over δ, and where: δ = 0 by symmetry when ψ = 0, else
-  // the vertex of a parabola through three δ samples about `delta_guess`.
-  std::pair<double, double> circle(double chi, double delta_guess) const {
-    if (s_.yaw == 0.0) return {(*this)(chi, 0.0), 0.0};
-    const double step = 0.02;
-    const double gm = (*this)(chi, delta_guess - step), g0 = (*this)(chi, delta_guess),
-                 gp = (*this)(chi, delta_guess + step);
-    const double curvature = gp - 2 * g0 + gm;
-    if (!(curvature > 0) || !std::isfinite(curvature)) return {g0, delta_guess};
-    const double delta = delta_guess + step * 0.5 * (gm - gp) / curvature;
-    return {(*this)(chi, delta), delta};
-  }
-
- private:
   const ContactGeometry& g_;
   const ContactState& s_;
   Side side_;

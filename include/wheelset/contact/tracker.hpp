@@ -186,6 +186,37 @@ class ContactTracker {
     return best;
   }
 
+  // Where the wheel of `side` overlaps its rail by more than `depth` with no followed minimum
+  // that deep, i.e. where the gap has no local minimum on the profiles (its valley's bottom lies
+  // beyond the rail profile's end): from the lowest grid point evaluated at the last update,
+  // away from the contact, if its exact gap (at its circle's lowest δ) is below −depth, the
+  // deepest point within a grid step. Not found otherwise. A local minimum that deep is a jump
+  // the events missed (update()).
+  TrackedMinimum overlap(const ContactState& s, Side side, double depth) const {
+    const SideGrid& d = sides_[index(side)];
+    if (!(d.lowest_value < -depth) || lowest(s, side).gap < -depth) return {};
+    const std::size_t k = d.lowest_point;
+    const double delta = d.delta_star[k];
+    const auto exact = [&](double chi) {
+      const GapDerivatives g = gap_derivatives(s, side, chi, delta);
+      return g.valid ? g.gap : std::numeric_limits<double>::infinity();
+    };
+    if (!(exact(d.chi[k]) < -depth)) return {};
+    // The deepest point within a grid step (golden section; toward the rail's end, where the
+    // gap has no minimum, it is the last point above the rail): to 1e-9 m.
+    const double h = d.chi.size() > 1 ? d.chi[1] - d.chi[0] : global_.scan_step;
+    double a = d.chi[k] - h, b = d.chi[k] + h;
+    for (int it = 0; it < 60 && b - a > 1e-9; ++it) {
+      const double x1 = b - 0.6180339887498949 * (b - a), x2 = a + 0.6180339887498949 * (b - a);
+      if (exact(x1) < exact(x2))
+        b = x2;
+      else
+        a = x1;
+    }
+    const double chi = exact(0.5 * (a + b)) < exact(d.chi[k]) ? 0.5 * (a + b) : d.chi[k];
+    return {true, chi, delta, exact(chi)};
+  }
+
   // lowest() of both sides as the whole-wheel check reports them (competing_contacts(): not
   // found where no minimum is followed).
   std::array<CompetingContact, 2> competing(const ContactState& s) const {
@@ -259,7 +290,7 @@ class ContactTracker {
     for (int it = 0; it < 12; ++it) {
       chi = std::clamp(chi, w.lower(), w.upper());
       const GapDerivatives d = gap_derivatives(s, side, chi, delta);
-      if (!d.valid) return out;
+      if (!d.valid) return {};
       const double gc = d.d_chi, gd = d.d_delta, hcc = d.chi_chi, hdd = d.delta_delta,
                    hcd = d.chi_delta, G = d.gap;
       const double det = hcc * hdd - hcd * hcd;
@@ -338,6 +369,9 @@ class ContactTracker {
     Pose last;
     std::array<Followed, kTracked> tracked{};
     int tracked_count = 0;
+    // The lowest value among the points evaluated at the last update, away from the contact.
+    double lowest_value = std::numeric_limits<double>::infinity();
+    std::size_t lowest_point = 0;
   };
   // Sines and cosines of a pose.
   // The pose map (contact/detail/pose_frame.hpp) and the contact's δ of one side.
@@ -423,8 +457,15 @@ class ContactTracker {
     double lower = 0.0, upper = 0.0, step = 1.0;
     std::vector<double> value, slope, block_slope;
     int per_block = 1;
-    // c_r, c_r', c_r'' of the cubic Hermite interpolant at u.
+    // c_r, c_r', c_r'' of the cubic Hermite interpolant at u; beyond the ends, the end tangent.
     void evaluate(double u, double* e) const {
+      if (u < lower || u > upper) {
+        const std::size_t i = u < lower ? 0 : value.size() - 1;
+        e[1] = slope[i] / step;
+        e[0] = value[i] + e[1] * (u - (u < lower ? lower : upper));
+        e[2] = 0.0;
+        return;
+      }
       const double x = (u - lower) / step;
       const auto i = static_cast<std::size_t>(
           std::clamp(static_cast<long>(x), 0L, static_cast<long>(value.size()) - 2));
@@ -460,10 +501,8 @@ class ContactTracker {
     const Table& t = tables_[index(d.side)];
     d.delta_star[k] = f.delta;
     d.d_chi[k] = 0.0;
-    d.off_rail[k] = std::max({0.0, t.lower - u, u - t.upper});
-    if (d.off_rail[k] > 0) return std::numeric_limits<double>::infinity();
     double e[3];
-    t.evaluate(u, e);
+    t.evaluate(u, e);  // beyond the rail's ends: its end tangent continued
     // ∂p/∂δ = (a cos δ, 0, −a sin δ), ∂²p/∂δ² = −(p_x, 0, p_z).
     const double qyd = f.sp * a * f.cd, qzd = -px, qydd = -f.sp * px, qzdd = -pz;
     const double yd = f.ct * qyd - f.st * qzd, zd = f.st * qyd + f.ct * qzd;
@@ -476,11 +515,17 @@ class ContactTracker {
       const double yc = f.ct * qyc - f.st * qzc, zc = f.st * qyc + f.ct * qzc;
       d.d_chi[k] = zc - sg * e[1] * yc;
     }
+    double u_star = u;  // the rail point below the circle's lowest point
     if (gdd > 0) {
       const double step = std::clamp(-gd / gdd, -0.1, 0.1);
       gap += 0.5 * gd * step;
       d.delta_star[k] = f.delta + step;
+      u_star += sg * (yd + 0.5 * ydd * step) * step;
     }
+    // No rail below the lowest point (under yaw it lies up to a millimetre beside the point at
+    // the contact's δ: the S1002 flange face against the lower end of the 60E1 flank at 1:20).
+    d.off_rail[k] = std::max({0.0, t.lower - u_star, u_star - t.upper});
+    if (d.off_rail[k] > 0) return std::numeric_limits<double>::infinity();
     return gap;
   }
 
@@ -570,8 +615,13 @@ class ContactTracker {
     const double h = n > 1 ? d.chi[1] - d.chi[0] : global_.scan_step;  // grid step
     // A point not evaluated at this step is above the threshold by its bound (update() checks
     // it), so it is no candidate, and as a neighbour its true value is above any candidate's.
+    d.lowest_value = inf;
     for (const std::size_t k : d.refreshed) {
       const double v = d.value[k];
+      if (v < d.lowest_value && std::abs(d.chi[k] - s.chi(side)) > global_.exclusion) {
+        d.lowest_value = v;
+        d.lowest_point = k;
+      }
       if (!(v < options_.track + 2 * growth_ * d.step.at(d.slope[k]))) continue;
       const double before = k > 0 ? d.value[k - 1] : inf, after = k + 1 < n ? d.value[k + 1] : inf;
       // A local minimum of the grid values, or one between grid points that the values do not

@@ -143,7 +143,8 @@ enum class OrbitEnd {
   kNone,           // closed, or a failure Orbit::message describes alone
   kProfileEnd,     // the contact point reached the end of a profile's domain
   kSecondContact,  // a second contact appeared (IntegratorOptions::jumps_end_orbit)
-  kBranchEnd       // the contact branch ends (a fold) and the orbit may not leave it
+  kBranchEnd,      // the contact branch ends (a fold) and the orbit may not leave it
+  kOverlap         // the wheel overlaps its rail where the gap has no minimum on the profiles
 };
 
 struct OrbitStop {
@@ -154,9 +155,9 @@ struct OrbitStop {
   double time = 0.0;        // [rad of spin]
   double yaw = 0.0, roll = 0.0, lateral = 0.0;  // the last state on the branch (y toward +e2)
   double chi = 0.0, gamma = 0.0;                // its contact on `side`, local coordinates [m]
-  double lower = 0.0, upper = 0.0;  // kProfileEnd: the domain of that profile, local [m]
-  double competing_chi = 0.0;       // kSecondContact: where the wheel touches again [m]
-  double competing_gap = 0.0;       // kSecondContact: its gap there (≤ 0: touching) [m]
+  double lower = 0.0, upper = 0.0;  // kProfileEnd, kOverlap: that profile's domain, local [m]
+  double competing_chi = 0.0;       // kSecondContact, kOverlap: where the wheel touches again [m]
+  double competing_gap = 0.0;       // kSecondContact, kOverlap: its gap there (≤ 0) [m]
 };
 
 struct OrbitSample {
@@ -305,6 +306,24 @@ class KinematicIntegrator {
                " mm, gamma = " + format_mm(stop.gamma) +
                " mm (a fold: beyond it the contact equations have no solution on this branch)," +
                where;
+      case OrbitEnd::kOverlap: {
+        // Within 1 mm of the rail profile's end: the valley's bottom lies beyond it.
+        const bool at_end =
+            std::min(std::abs(stop.gamma - stop.lower), std::abs(stop.gamma - stop.upper)) < 1e-3;
+        return "the " + side + " wheel overlaps its rail by " +
+               format_approx(-stop.competing_gap * 1e6) +
+               " um at chi = " + format_mm(stop.competing_chi) +
+               " mm over the rail at gamma = " + format_mm(stop.gamma) +
+               " mm, where the gap has no local minimum on the profiles" +
+               (at_end ? " (the rail profile ends at " +
+                             format_mm(std::abs(stop.gamma - stop.lower) <
+                                               std::abs(stop.gamma - stop.upper)
+                                           ? stop.lower
+                                           : stop.upper) +
+                             " mm: the contact lies beyond it; extend the rail profile there)"
+                       : "") +
+               " (the contact is at chi = " + format_mm(stop.chi) + " mm)," + where;
+      }
       case OrbitEnd::kNone:
         break;
     }
@@ -599,9 +618,9 @@ class KinematicIntegrator {
   // steps are long): the contact point moved farther than a continuous branch moves in one
   // trial step. Rejected like a failed solve, so CVODE shortens the step and the jump (an event,
   // or the tracker's located crossing) is found where it happens.
-  // The allowance: kBranchJump (at most the scan step), or ten times the move at the contact point's speed over the
-  // last plain step (chi_rate_) in the step being tried (the local polynomial models slide the
-  // contact tens of millimetres per period).
+  // The allowance: kBranchJump (at most the scan step), or ten times the move at the contact
+  // point's speed over the last plain step (chi_rate_) in the step being tried (the local
+  // polynomial models slide the contact tens of millimetres per period).
   bool left_branch(const ContactState& s) const {
     double h = 0.0;
     CVodeGetCurrentStep(cvode_.memory(), &h);
@@ -753,6 +772,9 @@ class KinematicIntegrator {
   // [m] A minimum this far into penetration after a switch at a gap root crossed zero before the
   // root (at a two-point contact the pose does not move, so nothing else can put it there).
   static constexpr double kCascadeDepth = 1e-8;
+  // [m] An overlap of wheel and rail without a minimum of the gap this deep stops the orbit
+  // (overlaps()).
+  static constexpr double kOverlapDepth = 1e-6;
   // [m] A contact point that moves this far in one trial step has left its branch (the grid
   // step of the tracker's scan, finer on smoothed measured profiles: a continuous branch moves
   // far less between the steps).
@@ -835,11 +857,11 @@ class KinematicIntegrator {
         break;
       }
       // The root function has usually just solved this state from the same warm start.
-      ContactState s = end_of_step_state(
-          t_before, t, u,
-          options_.detect_jumps && root_key_[0] == u[0] && root_key_[1] == u[1]
-              ? root_state_
-              : solve_state(u[0], u[1], current_));
+      ContactState s =
+          end_of_step_state(t_before, t, u,
+                            options_.detect_jumps && root_key_[0] == u[0] && root_key_[1] == u[1]
+                                ? root_state_
+                                : solve_state(u[0], u[1], current_));
       if (s.ok()) current_ = s;
       if (flag == CV_ROOT_RETURN) {
         bool half_period = false;
@@ -1069,8 +1091,15 @@ class KinematicIntegrator {
     CVodeGetLastStep(cvode_.memory(), &h_last);
     CVodeGetCurrentStep(cvode_.memory(), &h_next);
     const std::array<double, 2> lowest = tracker_.update(s, h_last > 0 ? h_next / h_last : 1.0);
-    const std::array<bool, 2> penetrates{lowest[0] < -1e-9, lowest[1] < -1e-9};
-    if (!penetrates[0] && !penetrates[1]) return true;  // the usual step: nothing more to do
+    std::array<bool, 2> penetrates{lowest[0] < -1e-9, lowest[1] < -1e-9};
+    if (!penetrates[0] && !penetrates[1]) return !overlaps(t, s, out);  // the usual step
+    // A followed minimum whose polish did not converge (ContactTracker::polish() stops after
+    // its iterations) can report a penetration where polishing it again finds no minimum: no
+    // jump, but perhaps an overlap without a minimum (overlaps()).
+    for (const Side side : kBothSides)
+      if (penetrates[index(side)] && !(tracker_.lowest(s, side).gap < -1e-9))
+        penetrates[index(side)] = false;
+    if (!penetrates[0] && !penetrates[1]) return !overlaps(t, s, out);
     const ContactState end = s;
     const double t_end = t;
     if (options_.jumps_end_orbit) {  // no switch: the orbit ends where the gap reached zero
@@ -1135,6 +1164,27 @@ class KinematicIntegrator {
     }
     if (switched) restart();
     return true;
+  }
+
+  // After a step at whose end (t, state s) no followed minimum penetrates: does the wheel overlap
+  // its rail elsewhere by more than kOverlapDepth (ContactTracker::overlap(): the gap has no
+  // minimum there, its valley's bottom lies beyond the rail profile's end)? Then the orbit stops
+  // there (OrbitEnd::kOverlap, with the message): it would go on with the wheel inside the rail.
+  bool overlaps(double t, const ContactState& s, Orbit& out) {
+    for (const Side side : kBothSides) {
+      const TrackedMinimum m = tracker_.overlap(s, side, kOverlapDepth);
+      if (!m.found) continue;
+      const ContactGeometry& g = solver_.geometry();
+      const ContactState at = jump_guess(g, s, side, {true, m.chi, m.delta, m.gap});
+      out.stop = second_contact(s, side, {true, m.chi, m.delta, m.gap}, t, false);
+      out.stop.reason = OrbitEnd::kOverlap;
+      out.stop.gamma = at.gamma(side);
+      out.stop.lower = g.rail[index(side)].lower();
+      out.stop.upper = g.rail[index(side)].upper();
+      out.message = describe(out.stop);
+      return true;
+    }
+    return false;
   }
 
   // The time in [t_before, t] where the lowest followed minimum of `side` (penetrating at the
