@@ -718,7 +718,8 @@ class KinematicIntegrator {
 
   // Moves the contact of `side` to its competing point at the state (ψ, q). False if the new
   // branch cannot be solved.
-  bool switch_branch(double t, double psi, double q, Side side, bool fold, Orbit& out) {
+  bool switch_branch(double t, double psi, double q, Side side, bool fold, Orbit& out,
+                     const CompetingContact* target_given = nullptr) {
     const ContactState old = [&] {
       ContactState s = solve_state(psi, q, current_);
       return s.ok() || s.status == ContactStatus::kNotMinimum ? s : current_;
@@ -730,7 +731,9 @@ class KinematicIntegrator {
     ContactState fresh;
     fresh.status = ContactStatus::kNotConverged;
     if (!fold) {  // two-point contact: the followed minimum that reached zero is the target
-      TrackedMinimum m = tracker_.lowest(old, side);
+      TrackedMinimum m = target_given ? TrackedMinimum{target_given->found, target_given->chi,
+                                                       target_given->delta, target_given->gap}
+                                      : tracker_.lowest(old, side);
       // Snapped to 1 nm / 1 nrad: the polish converges to ~1e-11 from wherever the tracker last
       // left it, and the new branch should not depend on that rounding (Newton from the snapped
       // guess converges to the same contact, bit for bit).
@@ -773,7 +776,7 @@ class KinematicIntegrator {
   // root (at a two-point contact the pose does not move, so nothing else can put it there).
   static constexpr double kCascadeDepth = 1e-8;
   // [m] An overlap of wheel and rail without a minimum of the gap this deep stops the orbit
-  // (overlaps()).
+  // (resolve_overlap()).
   static constexpr double kOverlapDepth = 1e-6;
   // [m] A contact point that moves this far in one trial step has left its branch (the grid
   // step of the tracker's scan, finer on smoothed measured profiles: a continuous branch moves
@@ -1092,14 +1095,14 @@ class KinematicIntegrator {
     CVodeGetCurrentStep(cvode_.memory(), &h_next);
     const std::array<double, 2> lowest = tracker_.update(s, h_last > 0 ? h_next / h_last : 1.0);
     std::array<bool, 2> penetrates{lowest[0] < -1e-9, lowest[1] < -1e-9};
-    if (!penetrates[0] && !penetrates[1]) return !overlaps(t, s, out);  // the usual step
+    if (!penetrates[0] && !penetrates[1]) return resolve_overlap(t, u, s, out);  // the usual step
     // A followed minimum whose polish did not converge (ContactTracker::polish() stops after
     // its iterations) can report a penetration where polishing it again finds no minimum: no
-    // jump, but perhaps an overlap without a minimum (overlaps()).
+    // jump, but perhaps an overlap without a minimum (resolve_overlap()).
     for (const Side side : kBothSides)
       if (penetrates[index(side)] && !(tracker_.lowest(s, side).gap < -1e-9))
         penetrates[index(side)] = false;
-    if (!penetrates[0] && !penetrates[1]) return !overlaps(t, s, out);
+    if (!penetrates[0] && !penetrates[1]) return resolve_overlap(t, u, s, out);
     const ContactState end = s;
     const double t_end = t;
     if (options_.jumps_end_orbit) {  // no switch: the orbit ends where the gap reached zero
@@ -1166,15 +1169,35 @@ class KinematicIntegrator {
     return true;
   }
 
-  // After a step at whose end (t, state s) no followed minimum penetrates: does the wheel overlap
-  // its rail elsewhere by more than kOverlapDepth (ContactTracker::overlap(): the gap has no
-  // minimum there, its valley's bottom lies beyond the rail profile's end)? Then the orbit stops
-  // there (OrbitEnd::kOverlap, with the message): it would go on with the wheel inside the rail.
-  bool overlaps(double t, const ContactState& s, Orbit& out) {
+  // After a step at whose end (t, u, state s) no followed minimum penetrates: does the wheel
+  // overlap its rail elsewhere by more than kOverlapDepth (ContactTracker::overlap())? Where the
+  // fine whole-wheel check finds a penetrating minimum there with a contact branch to switch to,
+  // it is a valley narrower than the tracker's grid (the noise of an unsmoothed measured
+  // profile): switched to at the step's end and counted in Orbit::missed_jumps (with
+  // jumps_end_orbit, the second contact ends the orbit). Where there is none, the gap has no
+  // minimum on the profiles (its valley's bottom lies beyond the rail profile's end, where the
+  // scan sees the end as a minimum): the orbit stops there (OrbitEnd::kOverlap, with the
+  // message) rather than go on with the wheel inside the rail.
+  // False if the orbit stops; on return t, u and s are where it goes on.
+  bool resolve_overlap(double t, double* u, ContactState& s, Orbit& out) {
     for (const Side side : kBothSides) {
       const TrackedMinimum m = tracker_.overlap(s, side, kOverlapDepth);
       if (!m.found) continue;
       const ContactGeometry& g = solver_.geometry();
+      const CompetingContact valley = competing_contacts(g, s, options_.global.fine())[index(side)];
+      if (valley.found && valley.gap < -1e-9 &&
+          switch_branch(t, u[0], u[1], side, false, out, &valley)) {
+        if (options_.jumps_end_orbit) {  // a second contact ends the orbit
+          out.jumps.pop_back();
+          out.stop = second_contact(s, side, valley, t, false);
+          out.message = describe(out.stop);
+          return false;
+        }
+        ++out.missed_jumps;
+        restart_after_switch(t, u, out);
+        s = current_;
+        return true;
+      }
       const ContactState at = jump_guess(g, s, side, {true, m.chi, m.delta, m.gap});
       out.stop = second_contact(s, side, {true, m.chi, m.delta, m.gap}, t, false);
       out.stop.reason = OrbitEnd::kOverlap;
@@ -1182,9 +1205,9 @@ class KinematicIntegrator {
       out.stop.lower = g.rail[index(side)].lower();
       out.stop.upper = g.rail[index(side)].upper();
       out.message = describe(out.stop);
-      return true;
+      return false;
     }
-    return false;
+    return true;
   }
 
   // The time in [t_before, t] where the lowest followed minimum of `side` (penetrating at the
