@@ -54,6 +54,12 @@
 //  5. fold_function(): the curvature of the circle-minimum gap at the contact, G_χχ − G_χδ²/G_δδ;
 //     the branch folds where it reaches zero (ContactSolver::gap_curvature() is G_χχ alone,
 //     which stays positive there under yaw).
+//  6. overlap(): a grid point, away from the contact, whose exact gap is negative with no
+//     followed minimum that deep: the wheel overlaps the rail where the gap has no minimum (the
+//     integrator then checks for a valley narrower than the grid, or stops the orbit).
+// A grid point is off the rail where the rail point below its circle's lowest point (at δ*) is:
+// under yaw that point lies up to a millimetre beside the one at the contact's δ, and the parabola
+// in δ takes the rail beyond its ends as continued by its end tangent.
 //
 // Every local minimum of the grid that is below the threshold is found exactly as a full scan at
 // the same pose would find it: a far point is bounded below by its bound, which is above the
