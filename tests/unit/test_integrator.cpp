@@ -259,7 +259,8 @@ TEST(Integrator, AnOverlapWithoutAMinimumStopsTheOrbit) {
   EXPECT_FALSE(o.ok);
   EXPECT_EQ(o.stop.reason, OrbitEnd::kOverlap);
   EXPECT_NE(o.message.find("overlaps its rail by"), std::string::npos) << o.message;
-  EXPECT_NE(o.message.find("the rail profile ends at"), std::string::npos) << o.message;
+  EXPECT_NE(o.message.find("the rail, as placed on the track, ends at"), std::string::npos)
+      << o.message;
   EXPECT_LT(o.stop.competing_gap, -0.5e-3);
   // A rail ending at 12 mm has no overlap: the orbit closes.
   KinematicIntegrator clear(test_support::wheel_over_short_rail(0.012), IntegratorOptions{});

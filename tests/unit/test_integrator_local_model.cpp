@@ -243,7 +243,7 @@ TEST(IntegratorLocalModel, SecondContactEndsTheOrbit) {
   ASSERT_FALSE(o.ok);
   ASSERT_EQ(o.stop.reason, OrbitEnd::kOverlap) << o.message;
   EXPECT_TRUE(mentions(o.message, "overlaps its rail")) << o.message;
-  EXPECT_TRUE(mentions(o.message, "the rail profile ends at -80 mm")) << o.message;
+  EXPECT_TRUE(mentions(o.message, "the rail, as placed on the track, ends at -80 mm")) << o.message;
   EXPECT_FALSE(mentions(o.message, "CVODE")) << o.message;
   EXPECT_TRUE(o.jumps.empty());
 

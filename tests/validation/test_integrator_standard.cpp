@@ -273,9 +273,10 @@ TEST(IntegratorStandard, S1002NarrowFlangeFaceValleysAreFoundByTheEvents) {
 // minimum of the conformal flange-root valley inside a step), 7.05 and 9.05 mm at 1:20 (a
 // minimum born inside a step under the one whose root fired: switched late at the root, closure
 // 1e-5), 12.3 mm at 1:20 (grid points over the rail's end not re-evaluated: a penetration found
-// after the step) and 12.15 and 12.2 mm at 1:20 (the flange-face minimum against the lower end
-// of the 60E1 flank, whose circle's lowest point lies on the rail while the point at the
-// contact's δ does not: the scans took it for off the rail until it penetrated). Independent
+// after the step) and 12.15 and 12.2 mm at 1:20 (the flange-face minimum 0.7 mm from the
+// gauge-side end of the placed 60E1, where its R13 arc reaches TrackSetup::max_rail_slope: its
+// circle's lowest point lies on the rail while the point at the contact's δ does not, and the
+// scans took it for off the rail until it penetrated). Independent
 // check: the whole-wheel global check at every fifth recorded state finds no competing contact
 // below -1e-9 m. scripts/orbit-sweep runs every 0.05 mm from 0.05 to 12.5 mm.
 ContactGeometry s1002_60e1_with_breaks(double inclination) {

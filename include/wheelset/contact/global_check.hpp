@@ -40,8 +40,8 @@ class SideGap {
   // the vertex of a parabola through three δ samples about `delta_guess`. The samples may lie
   // beyond the rail's ends, where the rail is continued by its end tangent; the vertex must lie
   // above the rail. (Under yaw a circle's lowest point lies up to a millimetre beside the point
-  // at the contact's δ: on the S1002 flange face against the lower end of the 60E1 flank at 1:20,
-  // 12.15 mm, the circle minimum is on the rail while the point at the contact's δ is not.)
+  // at the contact's δ: on the S1002 flange face at 1:20, 12.15 mm, against the gauge-side end of
+  // the placed 60E1, the circle minimum is on the rail while the point at the contact's δ is not.)
   std::pair<double, double> circle(double chi, double delta_guess) const {
     if (s_.yaw == 0.0) return {(*this)(chi, 0.0), 0.0};
     const double step = 0.02;

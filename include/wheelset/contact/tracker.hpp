@@ -529,7 +529,8 @@ class ContactTracker {
       u_star += sg * (yd + 0.5 * ydd * step) * step;
     }
     // No rail below the lowest point (under yaw it lies up to a millimetre beside the point at
-    // the contact's δ: the S1002 flange face against the lower end of the 60E1 flank at 1:20).
+    // the contact's δ: the S1002 flange face at 1:20 against the gauge-side end of the placed
+    // 60E1, where its R13 arc reaches TrackSetup::max_rail_slope).
     d.off_rail[k] = std::max({0.0, t.lower - u_star, u_star - t.upper});
     if (d.off_rail[k] > 0) return std::numeric_limits<double>::infinity();
     return gap;

@@ -315,12 +315,13 @@ class KinematicIntegrator {
                " um at chi = " + format_mm(stop.competing_chi) +
                " mm over the rail at gamma = " + format_mm(stop.gamma) +
                " mm, where the gap has no local minimum on the profiles" +
-               (at_end ? " (the rail profile ends at " +
+               (at_end ? " (the rail, as placed on the track, ends at " +
                              format_mm(std::abs(stop.gamma - stop.lower) <
                                                std::abs(stop.gamma - stop.upper)
                                            ? stop.lower
                                            : stop.upper) +
-                             " mm: the contact lies beyond it; extend the rail profile there)"
+                             " mm: the contact lies beyond it; extend the rail profile there, "
+                             "or keep more of its steep part, TrackSetup::max_rail_slope)"
                        : "") +
                " (the contact is at chi = " + format_mm(stop.chi) + " mm)," + where;
       }
