@@ -15,6 +15,7 @@
 #include <tuple>
 #include <utility>
 
+#include "wheelset/contact/detail/golden_section.hpp"
 #include "wheelset/contact/detail/pose_frame.hpp"
 #include "wheelset/contact/geometry.hpp"
 #include "wheelset/contact/solver.hpp"
@@ -162,16 +163,9 @@ inline std::array<CompetingContact, 2> competing_contacts(const ContactGeometry&
           std::abs(chi_prev - s.chi(side)) > o.exclusion && g_prev < out[k].gap) {
         double chi_min = chi_prev, g_min = g_prev, delta = dguess;
         if (g_prev < o.refine_below) {  // golden section on [χ − h, χ + h]
-          double a = std::max(lo, chi_prev - h), b = std::min(hi, chi_prev + h);
-          const double ratio = 0.6180339887498949;
-          for (int it = 0; it < 24; ++it) {  // 2h · 0.618^24 ≈ 5e-9 m
-            const double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
-            if (gap.circle(x1, dguess).first < gap.circle(x2, dguess).first)
-              b = x2;
-            else
-              a = x1;
-          }
-          chi_min = 0.5 * (a + b);
+          chi_min = detail::golden_section_midpoint(
+              [&](double x) { return gap.circle(x, dguess).first; }, std::max(lo, chi_prev - h),
+              std::min(hi, chi_prev + h), 24);  // 2h · 0.618^24 ≈ 5e-9 m
           std::tie(g_min, delta) = gap.circle(chi_min, dguess);
         }
         if (g_min < out[k].gap) out[k] = {true, chi_min, delta, g_min};

@@ -76,6 +76,7 @@
 #include <utility>
 #include <vector>
 
+#include "wheelset/contact/detail/golden_section.hpp"
 #include "wheelset/contact/detail/pose_frame.hpp"
 #include "wheelset/contact/global_check.hpp"
 
@@ -207,20 +208,15 @@ class ContactTracker {
       const GapDerivatives g = gap_derivatives(s, side, chi, delta);
       return g.valid ? g.gap : std::numeric_limits<double>::infinity();
     };
-    if (!(exact(d.chi[k]) < -depth)) return {};
+    const double at_grid = exact(d.chi[k]);
+    if (!(at_grid < -depth)) return {};
     // The deepest point within a grid step (golden section; toward the rail's end, where the
     // gap has no minimum, it is the last point above the rail): to 1e-9 m.
     const double h = d.chi.size() > 1 ? d.chi[1] - d.chi[0] : global_.scan_step;
-    double a = d.chi[k] - h, b = d.chi[k] + h;
-    for (int it = 0; it < 60 && b - a > 1e-9; ++it) {
-      const double x1 = b - 0.6180339887498949 * (b - a), x2 = a + 0.6180339887498949 * (b - a);
-      if (exact(x1) < exact(x2))
-        b = x2;
-      else
-        a = x1;
-    }
-    const double chi = exact(0.5 * (a + b)) < exact(d.chi[k]) ? 0.5 * (a + b) : d.chi[k];
-    return {true, chi, delta, exact(chi)};
+    const double chi = detail::golden_section_midpoint(exact, d.chi[k] - h, d.chi[k] + h, 60, 1e-9);
+    const double deepest = exact(chi);
+    return deepest < at_grid ? TrackedMinimum{true, chi, delta, deepest}
+                             : TrackedMinimum{true, d.chi[k], delta, at_grid};
   }
 
   // lowest() of both sides as the whole-wheel check reports them (competing_contacts(): not

@@ -307,22 +307,20 @@ class KinematicIntegrator {
                " mm (a fold: beyond it the contact equations have no solution on this branch)," +
                where;
       case OrbitEnd::kOverlap: {
-        // Within 1 mm of the rail profile's end: the valley's bottom lies beyond it.
-        const bool at_end =
-            std::min(std::abs(stop.gamma - stop.lower), std::abs(stop.gamma - stop.upper)) < 1e-3;
+        // Within 1 mm of the rail profile's nearer end: the valley's bottom lies beyond it.
+        const double end = std::abs(stop.gamma - stop.lower) < std::abs(stop.gamma - stop.upper)
+                               ? stop.lower
+                               : stop.upper;
         return "the " + side + " wheel overlaps its rail by " +
                format_approx(-stop.competing_gap * 1e6) +
                " um at chi = " + format_mm(stop.competing_chi) +
                " mm over the rail at gamma = " + format_mm(stop.gamma) +
                " mm, where the gap has no local minimum on the profiles" +
-               (at_end ? " (the rail, as placed on the track, ends at " +
-                             format_mm(std::abs(stop.gamma - stop.lower) <
-                                               std::abs(stop.gamma - stop.upper)
-                                           ? stop.lower
-                                           : stop.upper) +
-                             " mm: the contact lies beyond it; extend the rail profile there, "
-                             "or keep more of its steep part, TrackSetup::max_rail_slope)"
-                       : "") +
+               (std::abs(stop.gamma - end) < 1e-3
+                    ? " (the rail, as placed on the track, ends at " + format_mm(end) +
+                          " mm: the contact lies beyond it; extend the rail profile there, or "
+                          "keep more of its steep part, TrackSetup::max_rail_slope)"
+                    : "") +
                " (the contact is at chi = " + format_mm(stop.chi) + " mm)," + where;
       }
       case OrbitEnd::kNone:
@@ -667,7 +665,7 @@ class KinematicIntegrator {
       const ContactState next = solve_state(u[0], u[1], followed);
       if (!next.ok()) break;
       followed = next;
-      if (k == kPieces) return followed;
+      if (k == kPieces) return followed;  // u is the state at t again
     }
     CVodeGetDky(cvode_.memory(), t, 0, cvode_.state());
     return s;
@@ -1095,15 +1093,14 @@ class KinematicIntegrator {
     CVodeGetLastStep(cvode_.memory(), &h_last);
     CVodeGetCurrentStep(cvode_.memory(), &h_next);
     const std::array<double, 2> lowest = tracker_.update(s, h_last > 0 ? h_next / h_last : 1.0);
-    std::array<bool, 2> penetrates{lowest[0] < -1e-9, lowest[1] < -1e-9};
-    if (!penetrates[0] && !penetrates[1]) return resolve_overlap(t, u, s, out);  // the usual step
     // A followed minimum whose polish did not converge (ContactTracker::polish() stops after
     // its iterations) can report a penetration where polishing it again finds no minimum: no
     // jump, but perhaps an overlap without a minimum (resolve_overlap()).
-    for (const Side side : kBothSides)
-      if (penetrates[index(side)] && !(tracker_.lowest(s, side).gap < -1e-9))
-        penetrates[index(side)] = false;
-    if (!penetrates[0] && !penetrates[1]) return resolve_overlap(t, u, s, out);
+    const auto penetrating = [&](Side side) {
+      return lowest[index(side)] < -1e-9 && tracker_.lowest(s, side).gap < -1e-9;
+    };
+    const std::array<bool, 2> penetrates{penetrating(Side::kLeft), penetrating(Side::kRight)};
+    if (!penetrates[0] && !penetrates[1]) return resolve_overlap(t, u, s, out);  // the usual step
     const ContactState end = s;
     const double t_end = t;
     if (options_.jumps_end_orbit) {  // no switch: the orbit ends where the gap reached zero
