@@ -331,8 +331,10 @@ const char* shape_name(const ProfileCurve& c) {
       return "line";
     case 2:
       return "arc";
-    default:
+    case 3:
       return "taylor";
+    default:
+      return "analytic";
   }
 }
 
@@ -463,6 +465,16 @@ void bind_profiles(py::module_& m) {
           py::arg("step") = 1e-4, py::arg("with_breaks") = false,
           "Points at most `step` [m] apart along the curve, every junction included; with_breaks: "
           "the curvature breaks become the points' breaks (the spline is split there).")
+      .def(
+          "exact_curve",
+          [](const standard::AnalyticProfile& p, std::optional<double> lower,
+             std::optional<double> upper) {
+            return p.exact_curve(lower.value_or(p.lower()), upper.value_or(p.upper()));
+          },
+          py::arg("lower") = py::none(), py::arg("upper") = py::none(),
+          "The profile as a Curve evaluated exactly from its sections (no sampling; derivatives "
+          "to the 4th), on [lower, upper] [m] (default: the whole domain). A Track places such a "
+          "rail exactly at its inclination.")
       .def("__repr__", [](const standard::AnalyticProfile& p) {
         return "<wheelset_kin.StandardProfile " + p.name() + ">";
       });
@@ -495,7 +507,9 @@ void bind_profiles(py::module_& m) {
   py::class_<ProfileCurve>(
       m, "Curve",
       "A profile curve z(x) with derivatives to the 4th: a C4 quintic spline, a line, a circular "
-      "arc or a Taylor polynomial, defined on [lower, upper]. x and z in metres.")
+      "arc, a Taylor polynomial or a standard profile evaluated exactly "
+      "(StandardProfile.exact_curve), "
+      "defined on [lower, upper]. x and z in metres.")
       .def_static(
           "from_points",
           [](const Profile& p, double smoothing) {
@@ -575,7 +589,8 @@ void bind_profiles(py::module_& m) {
       .def_property_readonly("lower", &ProfileCurve::lower, "start of the domain [m]")
       .def_property_readonly("upper", &ProfileCurve::upper, "end of the domain [m]")
       .def_property_readonly("name", &ProfileCurve::name)
-      .def_property_readonly("shape", &shape_name, "\"spline\", \"line\", \"arc\" or \"taylor\"")
+      .def_property_readonly("shape", &shape_name,
+                             "\"spline\", \"line\", \"arc\", \"taylor\" or \"analytic\"")
       .def("__repr__", [](const ProfileCurve& c) {
         return "<wheelset_kin.Curve " + std::string(shape_name(c)) + " " + c.name() + ">";
       });

@@ -84,6 +84,8 @@ class StandardProfile:
         """Exact second derivative [1/m] at lateral [m]."""
     def sample(self, step: float = 1e-4, with_breaks: bool = False) -> Profile:
         """Points at most `step` [m] apart along the curve."""
+    def exact_curve(self, lower: Optional[float] = None, upper: Optional[float] = None) -> Curve:
+        """The profile as a Curve evaluated exactly from its sections (no sampling)."""
 
 def standard_profile(name: str) -> StandardProfile:
     """S1002, S1002-published, 60E1 (UIC60), 60E1-10.228, 54E1, 60E2, EN15302-A/B/H/I/C,

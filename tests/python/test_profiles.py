@@ -71,6 +71,23 @@ def test_sampled_standard_profile_round_trips_through_the_spline():
     np.testing.assert_allclose(curve(x), rail.height(x), atol=1e-9)
 
 
+def test_exact_curve_is_the_definition_and_places_exactly():
+    wheel, rail = wk.standard_profile("S1002"), wk.standard_profile("60E1")
+    exact = wheel.exact_curve()
+    assert exact.shape == "analytic"
+    s = np.linspace(-0.06, 0.055, 117)
+    np.testing.assert_allclose(exact(s), wheel.height(s), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(exact(s, 1), wheel.slope(s), rtol=1e-13, atol=1e-15)
+    # against the spline of a 0.1 mm sampling, placed at 1:40 on the same track
+    placed = wk.Track(exact, rail.exact_curve())
+    sampled = wk.Track(wheel.sample(1e-4, with_breaks=True), rail.sample(1e-4, with_breaks=True))
+    assert placed.rail.shape == "analytic"
+    q = np.linspace(0.718, 0.78, 81)  # gauge face to field side
+    np.testing.assert_allclose(placed.rail(q), sampled.rail(q), rtol=0, atol=1e-8)
+    with pytest.raises(wk.InputError, match="leaves the profile"):
+        wheel.exact_curve(lower=-0.08)
+
+
 def test_family_is_in_metres():
     thin = wk.s1002_family(thickness=0.0285, height=0.028)
     assert thin.lower < -0.05 and thin.upper > 0.05

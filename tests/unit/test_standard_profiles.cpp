@@ -209,7 +209,7 @@ TEST(S1002Blend, Smoothstep) {
     EXPECT_LE(std::abs(b(t, 2)), 2520.0 * std::pow(t, 3)) << t;
     EXPECT_LE(std::abs(b(1.0 - t, 2)), 2520.0 * std::pow(t, 3) * (1 + 1e-9)) << t;
   }
-  EXPECT_THROW(b(0.5, 3), wheelset::InputError);
+  EXPECT_THROW(b(0.5, 5), wheelset::InputError);  // orders 3, 4: test_analytic_curve.cpp
 }
 
 // The blend windows, the change against the published sections, and the exact identity outside.

@@ -324,14 +324,11 @@ TEST(IntegratorStandard, ProfilesWithBreaksEveryJumpAnEvent) {
   }
 }
 
-TEST(IntegratorStandard, BundledSplinesAgreeWithFinerSamplingsOfTheDefinitions) {
-  // Issue 15 §1 asks that orbits on the spline files agree with orbits on the analytic
-  // definitions to 1e-6 relative in Ω and L wherever the two have the same jumps. Until the
-  // definitions can be evaluated exactly in an orbit (README, "Known limits"), a second sampling
-  // stands in for them: S1002 and 60E1 sampled five times finer (0.02 mm along the curve, with
-  // their breaks) than the bundled 0.1 mm files. Measured: 4e-8 at 1:40 and 4e-10 at 1:20 (a
-  // 0.05 mm sampling lies 4 × closer to the 0.02 mm one again, so the files' own distance to the
-  // definitions is of that order). rtol 1e-11 keeps the integration's error below 1e-9.
+TEST(IntegratorStandard, BundledSplinesAgreeWithTheExactDefinitions) {
+  // Issue 15 §1: orbits on the spline files agree with orbits on the analytic definitions,
+  // evaluated exactly (AnalyticProfile::exact_curve(): the sections themselves, the rail rotated
+  // exactly by its cant, AnalyticCurve), to 1e-6 relative in Ω and L wherever the two have the same
+  // jumps. rtol 1e-11 keeps the integration's own error below 1e-9.
   IntegratorOptions options;
   options.relative_tolerance = 1e-11;
   options.record_trajectory = false;
@@ -343,15 +340,17 @@ TEST(IntegratorStandard, BundledSplinesAgreeWithFinerSamplingsOfTheDefinitions) 
        {Case{1.0 / 40, {0.1, 0.5, 1, 2, 3, 4, 5, 5.5, 6}}, Case{1.0 / 20, {0.5, 1, 2, 4}}}) {
     TrackSetup setup;
     setup.rail_inclination = c.inclination;
-    const Track fine(ProfileCurve::from_points(standard::S1002Wheel().sample(2e-5, true)),
-                     ProfileCurve::from_points(standard::Rail60E1().sample(2e-5, true)), setup);
+    const Track exact(standard::S1002Wheel().exact_curve(), standard::Rail60E1().exact_curve(),
+                      setup);
     KinematicIntegrator files(s1002_60e1_with_breaks(c.inclination), options),
-        definitions(symmetric_geometry(find_centred_contact(fine)), options);
+        definitions(symmetric_geometry(find_centred_contact(exact)), options);
     for (const double a_mm : c.amplitudes_mm) {
       SCOPED_TRACE(std::to_string(a_mm) + " mm at 1:" + std::to_string(1 / c.inclination));
       const Orbit a = files.orbit(a_mm * 1e-3), b = definitions.orbit(a_mm * 1e-3);
       ASSERT_TRUE(a.ok && b.ok) << a.message << b.message;
       ASSERT_EQ(a.jumps.size(), b.jumps.size());
+      EXPECT_EQ(b.missed_jumps, 0);
+      EXPECT_LT(b.closure_error, 1e-9);
       EXPECT_NEAR(a.frequency_ratio / b.frequency_ratio, 1.0, 1e-6);
       EXPECT_NEAR(a.wavelength / b.wavelength, 1.0, 1e-6);
       std::printf("  1:%.0f %4.1f mm: %2zu jumps, Omega %.1e, L %.1e relative\n", 1 / c.inclination,

@@ -4,7 +4,8 @@
 // Owns the curve types that wheels and rails are built from (eq. 1 of the paper extrudes or
 // revolves such a curve c_r, c_w):
 //  - Line (a cone for a wheel), CircularArc (signed radius), TaylorPolynomial (h, c2, c3, c4);
-//  - ProfileCurve, a value type holding any of them or a QuinticSpline (profile/spline.hpp);
+//  - ProfileCurve, a value type holding any of them, a QuinticSpline (profile/spline.hpp) or an
+//    AnalyticCurve (the standards' sections evaluated exactly, profile/analytic_curve.hpp);
 //  - LocalProfile, the paper's local function c(χ) = σ (P(x0 + χ) − P(x0)) about a contact point.
 // Every evaluation is a template on the scalar type, so ceres::Jet flows through: piecewise choices
 // (the spline segment) look at the value part only, the arithmetic stays in the scalar type.
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "wheelset/error.hpp"
+#include "wheelset/profile/analytic_curve.hpp"
 #include "wheelset/profile/points.hpp"
 #include "wheelset/profile/spline.hpp"
 #include "wheelset/scalar.hpp"
@@ -104,7 +106,7 @@ struct TaylorPolynomial {
 // Any profile curve, with the lateral interval where it is defined (data range or geometry).
 class ProfileCurve {
  public:
-  using Shape = std::variant<QuinticSpline, Line, CircularArc, TaylorPolynomial>;
+  using Shape = std::variant<QuinticSpline, Line, CircularArc, TaylorPolynomial, AnalyticCurve>;
 
   ProfileCurve() = default;
   ProfileCurve(Shape shape, double lower, double upper, std::string name)
@@ -185,8 +187,9 @@ class ProfileCurve {
   bool contains(double x) const { return x >= lower_ && x <= upper_; }
   const std::string& name() const { return name_; }
   const Shape& shape() const { return shape_; }
-  // How far the shape has been moved laterally (see shifted()).
+  // How far the shape has been moved laterally and vertically (see shifted()).
   double lateral_shift() const { return shift_x_; }
+  double vertical_shift() const { return shift_z_; }
 
  private:
   Shape shape_{Line{}};

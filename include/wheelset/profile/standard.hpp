@@ -29,173 +29,11 @@
 #include <vector>
 
 #include "wheelset/error.hpp"
+#include "wheelset/profile/curve.hpp"
 #include "wheelset/profile/points.hpp"
+#include "wheelset/profile/section.hpp"
 
 namespace wheelset::standard {
-
-// One analytic section of a profile, in millimetres: a polynomial z = sum c_k x^k, a circular
-// arc z = zc + branch * sqrt(R^2 - (x - xc)^2) (branch +1: upper half, -1: lower half), or a blend
-// z = (1 - b(t)) z_left(x) + b(t) z_right(x) of two sections across [begin, end], with
-// t = (x - begin) / (end - begin) and b the degree-9 smoothstep (see smoothstep()): both formulas
-// are evaluated (extended beyond their own ranges) across the window, and since the derivatives
-// of b of order 1 to 4 vanish at t = 0 and t = 1, the blend joins z_left at begin and z_right at
-// end with value and derivatives up to the 4th continuous (C4, what the quintic spline of the
-// samples can follow).
-// A polynomial moved by shifted() is evaluated at x - offset_mm in place of x.
-struct Section {
-  enum class Kind { kPolynomial, kArc, kBlend };
-
-  Kind kind = Kind::kPolynomial;
-  double begin_mm = 0.0;
-  double end_mm = 0.0;
-  std::vector<double> coefficients;  // polynomial: c0, c1, ... (ascending powers of x in mm)
-  double centre_lateral_mm = 0.0;    // arc centre xc
-  double centre_vertical_mm = 0.0;   // arc centre zc
-  double radius_mm = 0.0;            // arc radius R
-  int branch = 1;                    // arc: +1 upper half circle, -1 lower half circle
-  std::vector<Section> blended;      // blend: {left, right}, each a polynomial or an arc
-  double offset_mm = 0.0;            // polynomial: evaluated at x - offset (shifted())
-
-  static Section polynomial(double begin, double end, std::vector<double> c) {
-    Section s;
-    s.kind = Kind::kPolynomial;
-    s.begin_mm = begin;
-    s.end_mm = end;
-    s.coefficients = std::move(c);
-    return s;
-  }
-  static Section arc(double begin, double end, double xc, double zc, double radius, int branch) {
-    Section s;
-    s.kind = Kind::kArc;
-    s.begin_mm = begin;
-    s.end_mm = end;
-    s.centre_lateral_mm = xc;
-    s.centre_vertical_mm = zc;
-    s.radius_mm = radius;
-    s.branch = branch >= 0 ? 1 : -1;
-    return s;
-  }
-  // The blend of `left` into `right` across [begin, end] (see above). Both must be polynomials or
-  // arcs defined across the whole window: an arc's radicand R^2 - (x - xc)^2 is concave in x, so it
-  // is positive on the window if it is positive at both ends (checked; a vertical tangent inside
-  // the window is refused as well).
-  static Section blend(const Section& left, const Section& right, double begin, double end) {
-    if (!(end > begin)) throw InputError("blend window is empty or reversed");
-    for (const Section* part : {&left, &right}) {
-      if (part->kind == Kind::kBlend) throw InputError("a blend cannot blend another blend");
-      if (part->kind == Kind::kArc) {
-        const double r2 = part->radius_mm * part->radius_mm;
-        for (double x : {begin, end}) {
-          const double u = x - part->centre_lateral_mm;
-          if (!(r2 - u * u > 1e-9 * r2))
-            throw InputError("blend window [" + std::to_string(begin) + ", " + std::to_string(end) +
-                             "] mm leaves the arc of radius " + std::to_string(part->radius_mm) +
-                             " mm (no real extension there)");
-        }
-      }
-    }
-    Section s;
-    s.kind = Kind::kBlend;
-    s.begin_mm = begin;
-    s.end_mm = end;
-    s.blended = {left, right};
-    return s;
-  }
-
-  // The same section moved laterally by d_mm: its range, an arc's centre, a polynomial's offset
-  // (the coefficients stay as published: z(x) = sum c_k (x - offset)^k) and a blend's parts. With
-  // d_mm = 0 the copy evaluates bit for bit as the original.
-  Section shifted(double d_mm) const {
-    Section s = *this;
-    s.begin_mm += d_mm;
-    s.end_mm += d_mm;
-    s.centre_lateral_mm += d_mm;
-    s.offset_mm += d_mm;
-    for (Section& part : s.blended) part = part.shifted(d_mm);
-    return s;
-  }
-
-  // Degree-9 smoothstep b(t) = 126 t^5 - 420 t^6 + 540 t^7 - 315 t^8 + 70 t^9 on [0, 1] (constant
-  // 0 below, 1 above) and its derivatives of order 1 and 2: b' = 630 t^4 (1 - t)^4,
-  // b'' = 2520 t^3 (1 - t)^3 (1 - 2t). b(0) = 0, b(1) = 1, b(1 - t) = 1 - b(t), and the derivatives
-  // of order 1 to 4 vanish at t = 0 and t = 1. Largest |b'| = 630 / 256 = 2.46 (t = 1/2), largest
-  // |b''| = 9.37 (t = 1/2 -+ 0.189).
-  // b is evaluated as 1 - b(1 - t) for t > 1/2: the polynomial cancels to 1 near t = 1 (126 - 125),
-  // the mirrored form is accurate to the last bits there and makes the symmetry exact.
-  static double smoothstep(double t, int order = 0) {
-    t = std::clamp(t, 0.0, 1.0);
-    const double u = 1.0 - t, t3 = t * t * t, u3 = u * u * u;
-    const auto rising = [](double v) {
-      return v * v * v * v * v * (126.0 + v * (-420.0 + v * (540.0 + v * (-315.0 + 70.0 * v))));
-    };
-    switch (order) {
-      case 0:
-        return t > 0.5 ? 1.0 - rising(u) : rising(t);
-      case 1:
-        return 630.0 * t3 * t * u3 * u;
-      case 2:
-        return 2520.0 * t3 * u3 * (1.0 - 2.0 * t);
-      default:
-        throw InputError("smoothstep: only the orders 0, 1 and 2 are provided");
-    }
-  }
-
-  // R^2 - (x - xc)^2, with rounding below zero at a vertical tangent (x = xc ± R) set to zero.
-  double arc_radicand(double x) const {
-    const double u = x - centre_lateral_mm;
-    const double r2 = radius_mm * radius_mm;
-    const double q = r2 - u * u;
-    return (q < 0.0 && q > -1e-12 * r2) ? 0.0 : q;
-  }
-
-  double height_mm(double x) const {
-    if (kind == Kind::kArc) return centre_vertical_mm + branch * std::sqrt(arc_radicand(x));
-    if (kind == Kind::kBlend) {
-      const double b = smoothstep(blend_parameter(x));
-      return (1.0 - b) * blended[0].height_mm(x) + b * blended[1].height_mm(x);
-    }
-    const double u = x - offset_mm;
-    double v = 0.0;
-    for (std::size_t k = coefficients.size(); k-- > 0;) v = v * u + coefficients[k];
-    return v;
-  }
-  // dz/dx (dimensionless); ±infinity at a vertical tangent of an arc.
-  double slope(double x) const {
-    if (kind == Kind::kArc) return -branch * (x - centre_lateral_mm) / std::sqrt(arc_radicand(x));
-    if (kind == Kind::kBlend) {  // product rule: (1 - b) zl' + b zr' + b' (zr - zl)
-      const double t = blend_parameter(x), b = smoothstep(t);
-      const double db = smoothstep(t, 1) / (end_mm - begin_mm);
-      const Section &l = blended[0], &r = blended[1];
-      return (1.0 - b) * l.slope(x) + b * r.slope(x) + db * (r.height_mm(x) - l.height_mm(x));
-    }
-    const double u = x - offset_mm;
-    double v = 0.0;
-    for (std::size_t k = coefficients.size(); k-- > 1;) v = v * u + k * coefficients[k];
-    return v;
-  }
-  // d2z/dx2 in 1/mm.
-  double second_derivative_mm(double x) const {
-    if (kind == Kind::kArc) {
-      const double q = arc_radicand(x);
-      return -branch * radius_mm * radius_mm / (q * std::sqrt(q));
-    }
-    if (kind == Kind::kBlend) {  // (1 - b) zl'' + b zr'' + 2 b' (zr' - zl') + b'' (zr - zl)
-      const double t = blend_parameter(x), b = smoothstep(t), w = end_mm - begin_mm;
-      const double db = smoothstep(t, 1) / w, d2b = smoothstep(t, 2) / (w * w);
-      const Section &l = blended[0], &r = blended[1];
-      return (1.0 - b) * l.second_derivative_mm(x) + b * r.second_derivative_mm(x) +
-             2.0 * db * (r.slope(x) - l.slope(x)) + d2b * (r.height_mm(x) - l.height_mm(x));
-    }
-    const double u = x - offset_mm;
-    double v = 0.0;
-    for (std::size_t k = coefficients.size(); k-- > 2;) v = v * u + k * (k - 1) * coefficients[k];
-    return v;
-  }
-
- private:
-  // t = (x - begin) / (end - begin) of a blend
-  double blend_parameter(double x) const { return (x - begin_mm) / (end_mm - begin_mm); }
-};
 
 // A profile made of contiguous analytic sections. The classes below are its standard instances.
 class AnalyticProfile {
@@ -222,6 +60,18 @@ class AnalyticProfile {
     return j;
   }
   const std::vector<Section>& sections() const { return sections_; }
+  // The profile as a curve evaluated exactly from its sections (no sampling; derivatives to the
+  // 4th order), defined on [lower_m, upper_m] within the profile's domain. The default is the whole
+  // domain; a wheel's back face ends in a vertical tangent (S1002 at s = -70 mm), where a narrower
+  // domain keeps the slopes finite.
+  ProfileCurve exact_curve() const { return exact_curve(lower(), upper()); }
+  ProfileCurve exact_curve(double lower_m, double upper_m) const {
+    if (!(lower_m >= lower() - 1e-12 && upper_m <= upper() + 1e-12 && upper_m > lower_m))
+      throw InputError(name_ + ": the exact curve's domain [" + std::to_string(lower_m * 1e3) +
+                       ", " + std::to_string(upper_m * 1e3) +
+                       "] mm is empty or leaves the profile");
+    return ProfileCurve(AnalyticCurve(sections_), lower_m, upper_m, name_ + " (exact)");
+  }
   // The junctions [m] where the curve is C1 and its curvature jumps: F'' of the two sections
   // differs by more than 1e-6 of the larger (and 1e-9 1/mm), the slopes by at most 1e-5.
   // sample(step, true) lists them as the points' breaks, where the spline of the points is

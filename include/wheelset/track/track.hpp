@@ -185,6 +185,15 @@ inline void Track::place_rail() {
   offset_z_ = -top_z;
   for (auto& v : qh) v += offset_q_;
   for (auto& v : zh) v += offset_z_;
+  // An analytic rail is placed exactly: its sections, moved and rotated (AnalyticCurve::placed),
+  // on the kept part of the samples.
+  if (const auto* analytic = std::get_if<AnalyticCurve>(&rail_input_.shape())) {
+    rail_placed_ = ProfileCurve(analytic->placed(rail_input_.lateral_shift(),
+                                                 rail_input_.vertical_shift(), cant),
+                                qh.front() - offset_q_, qh.back() - offset_q_, rail_input_.name())
+                       .shifted(offset_q_, offset_z_);
+    return;
+  }
   const bool exact_shape = cant == 0.0 && first == 0 && last + 1 == q.size();
   // The rotated knots keep the spline's breaks (a jump of curvature stays one under rotation).
   std::vector<std::size_t> kept_breaks;
