@@ -195,8 +195,11 @@ inline Rates<double> cubic_model_rates(const TaylorCoefficients& t, double yaw, 
 // ψ = A cos τ, ϑ = Θ sin τ (Θ = A √(−b10/a01)) the cubic model's ψ̇ and ϑ̇ depart from the exact
 // rates (solver) by at most `tolerance` of their amplitudes |a01| Θ and |b10| A, no contact
 // jumps (global check) and the solver succeeds. Reported as the largest |y| of the exact
-// solutions on that orbit; `warning` below 1 mm. Geometric growth from y ≈ 0.1 µm, then
-// bisection to 1e-6 relative.
+// solutions on that orbit; `warning` below 1 mm. Geometric growth by 4 from y ≈ 0.1 µm, then
+// bisection to 1e-5 relative (0.2 µm at 20 mm; the report prints micrometres). Each trial
+// amplitude costs nine contact solves and nine whole-wheel checks: the growth by 1.5 and the
+// bisection to 1e-6 of before took about 50 trials on the paper's polynomial pair (its radius
+// at 23.85 mm), more time than the orbits of five yaw amplitudes; now about 28.
 
 enum class ValidityLimit {
   kAccuracy,      // the cubic model's rates depart by `tolerance` from the exact ones
@@ -278,7 +281,7 @@ inline ValidityRadius validity_radius(const ContactGeometry& g, const TaylorCoef
   ValidityLimit reason = ValidityLimit::kAccuracy;
   bool bracketed = false;
   while (hi * dy_dA < o.max_lateral) {
-    hi = lo * 1.5;
+    hi = lo * 4.0;
     const bool ok = detail::orbit_departure(solver, t, hi, o, dep, lat, reason);
     if (!ok || dep > o.tolerance) {
       if (ok) reason = ValidityLimit::kAccuracy;
@@ -289,7 +292,7 @@ inline ValidityRadius validity_radius(const ContactGeometry& g, const TaylorCoef
   }
   ValidityLimit limit = reason;
   if (bracketed)
-    for (int it = 0; it < 40 && hi - lo > 1e-6 * lo; ++it) {
+    for (int it = 0; it < 40 && hi - lo > 1e-5 * lo; ++it) {
       const double mid = 0.5 * (lo + hi);
       const bool ok = detail::orbit_departure(solver, t, mid, o, dep, lat, reason);
       if (ok && dep <= o.tolerance) {
