@@ -1,5 +1,6 @@
-// Benchmarks of the foundation: spline evaluation (double and ceres::Jet), reading and fitting a
-// profile, and the global centred-contact search on the bundled S1002/UIC60.
+// Benchmarks of the foundation: spline evaluation (double and ceres::Jet), the exact definitions'
+// evaluation (AnalyticCurve: S1002 as is, 60E1 rotated by 1:40), reading and fitting a profile,
+// and the global centred-contact search on the bundled S1002/UIC60.
 // Run: build/bench/bench_profile_track --benchmark_repetitions=10
 // --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "wheelset/io/csv.hpp"
+#include "wheelset/profile/standard.hpp"
 #include "wheelset/track/centred_contact.hpp"
 
 namespace {
@@ -33,6 +35,28 @@ void BM_SplineDerivativesDouble(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SplineDerivativesDouble);
+
+// The value and 4 derivatives of a curve over the tread, as BM_SplineDerivativesDouble.
+void derivatives_over_the_tread(benchmark::State& state, const ProfileCurve& w, double from) {
+  double s = from;
+  for (auto _ : state) {
+    double sum = 0;
+    for (int k = 0; k <= 4; ++k) sum += w.derivative(s, k);
+    benchmark::DoNotOptimize(sum);
+    s = s > from + 0.04 ? from : s + 1.3e-5;
+  }
+}
+void BM_ExactS1002Derivatives(benchmark::State& state) {
+  static const ProfileCurve exact = standard::S1002Wheel().exact_curve();
+  derivatives_over_the_tread(state, exact, -0.01);
+}
+BENCHMARK(BM_ExactS1002Derivatives);
+void BM_ExactPlaced60E1Derivatives(benchmark::State& state) {  // a Newton solve per derivative
+  static const Track track(standard::S1002Wheel().exact_curve(), standard::Rail60E1().exact_curve(),
+                           TrackSetup{});
+  derivatives_over_the_tread(state, track.rail(), 0.73);
+}
+BENCHMARK(BM_ExactPlaced60E1Derivatives);
 
 void BM_SplineValueJet(benchmark::State& state) {
   using Jet = ceres::Jet<double, 10>;
