@@ -196,7 +196,7 @@ inline Rates<double> cubic_model_rates(const TaylorCoefficients& t, double yaw, 
 // rates (solver) by at most `tolerance` of their amplitudes |a01| Θ and |b10| A, no contact
 // jumps (global check) and the solver succeeds. Reported as the largest |y| of the exact
 // solutions on that orbit; `warning` below 1 mm. Geometric growth by 4 from y ≈ 0.1 µm, then
-// bisection to 1e-5 relative (0.2 µm at 20 mm; the report prints micrometres). Each trial
+// bisection to 1e-5 relative or 0.1 µm of y (the report prints micrometres). Each trial
 // amplitude costs nine contact solves and nine whole-wheel checks: the growth by 1.5 and the
 // bisection to 1e-6 of before took about 50 trials on the paper's polynomial pair (its radius
 // at 23.85 mm), more time than the orbits of five yaw amplitudes; now about 28.
@@ -292,7 +292,7 @@ inline ValidityRadius validity_radius(const ContactGeometry& g, const TaylorCoef
   }
   ValidityLimit limit = reason;
   if (bracketed)
-    for (int it = 0; it < 40 && hi - lo > 1e-5 * lo; ++it) {
+    for (int it = 0; it < 40 && hi - lo > std::max(1e-5 * lo, 1e-7 / dy_dA); ++it) {
       const double mid = 0.5 * (lo + hi);
       const bool ok = detail::orbit_departure(solver, t, mid, o, dep, lat, reason);
       if (ok && dep <= o.tolerance) {
