@@ -6,7 +6,9 @@
 //  - the 60E1 (UIC60) and 54E1 (UIC54) rail heads (EN 13674-1), un-inclined,
 //  - the EN 15302 reference wheels A, B, H, I, wheel C (new in EN 15302:2021) and the reference
 //    rail A (60E1 inclined 1:20),
-// evaluated exactly (value, first and second derivative) and sampled for the profile files.
+// evaluated exactly (value, first and second derivative here; every derivative to the 4th, for
+// any scalar, as a curve: exact_curve(), profile/analytic_curve.hpp) and sampled for the profile
+// files. The sections themselves are profile/section.hpp.
 // Where published sections do not meet in value (S1002 at s = -35 and -26 mm), the default S1002
 // replaces a small window about the junction by a C4 blend of the two formulas (Section::blend,
 // blend_value_jumps, S1002Wheel), so that splines of the samples see no step.
