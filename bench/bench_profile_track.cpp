@@ -24,19 +24,7 @@ const ProfileCurve& s1002() {
   return curve;
 }
 
-void BM_SplineDerivativesDouble(benchmark::State& state) {
-  const ProfileCurve& w = s1002();
-  double s = -0.01;
-  for (auto _ : state) {
-    double sum = 0;
-    for (int k = 0; k <= 4; ++k) sum += w.derivative(s, k);
-    benchmark::DoNotOptimize(sum);
-    s = s > 0.03 ? -0.01 : s + 1.3e-5;
-  }
-}
-BENCHMARK(BM_SplineDerivativesDouble);
-
-// The value and 4 derivatives of a curve over the tread, as BM_SplineDerivativesDouble.
+// The value and 4 derivatives of a curve over 40 mm of the tread from `from`.
 void derivatives_over_the_tread(benchmark::State& state, const ProfileCurve& w, double from) {
   double s = from;
   for (auto _ : state) {
@@ -46,6 +34,11 @@ void derivatives_over_the_tread(benchmark::State& state, const ProfileCurve& w, 
     s = s > from + 0.04 ? from : s + 1.3e-5;
   }
 }
+void BM_SplineDerivativesDouble(benchmark::State& state) {
+  derivatives_over_the_tread(state, s1002(), -0.01);
+}
+BENCHMARK(BM_SplineDerivativesDouble);
+
 void BM_ExactS1002Derivatives(benchmark::State& state) {
   static const ProfileCurve exact = standard::S1002Wheel().exact_curve();
   derivatives_over_the_tread(state, exact, -0.01);

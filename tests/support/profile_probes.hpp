@@ -1,5 +1,6 @@
 // tests/support/profile_probes.hpp — small probes of the analytic profiles for the dimension
-// tests: the height in millimetres, and the root of a function by bisection.
+// tests: the height in millimetres, the root of a function by bisection, and a central
+// difference.
 #pragma once
 
 #include <functional>
@@ -26,6 +27,12 @@ inline double bisect(const std::function<double(double)>& f, double a, double b)
     }
   }
   return 0.5 * (a + b);
+}
+
+// Fourth-order central difference of f at x with step h (truncation ~h^4, so steep arcs need no
+// special care).
+inline double central_difference(const std::function<double(double)>& f, double x, double h) {
+  return (8.0 * (f(x + h) - f(x - h)) - (f(x + 2 * h) - f(x - 2 * h))) / (12.0 * h);
 }
 
 }  // namespace wheelset::test_support

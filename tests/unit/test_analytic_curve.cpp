@@ -10,6 +10,7 @@
 #include <cmath>
 #include <variant>
 
+#include "../support/profile_probes.hpp"
 #include "wheelset/profile/curve.hpp"
 #include "wheelset/profile/standard.hpp"
 #include "wheelset/track/track.hpp"
@@ -24,11 +25,7 @@ using standard::Section;
 
 constexpr double mm = 1e-3;
 
-// Fourth-order central difference of f at x with step h.
-template <typename F>
-double central_difference(const F& f, double x, double h) {
-  return (f(x - 2 * h) - 8 * f(x - h) + 8 * f(x + h) - f(x + 2 * h)) / (12 * h);
-}
+using test_support::central_difference;
 
 // Each derivative of order 1 … 4 against the central difference of the order below, at points
 // `step` apart in [lower, upper] that keep 2h away from the junctions in `avoid`.

@@ -35,12 +35,8 @@ constexpr double mm = 1e-3;
 
 // Height [mm] at s [mm].
 using wheelset::test_support::bisect;
+using wheelset::test_support::central_difference;
 using wheelset::test_support::F;
-
-// Fourth-order central difference (truncation ~h^4, so steep arcs need no special care).
-double derivative(const std::function<double(double)>& f, double x, double h) {
-  return (8.0 * (f(x + h) - f(x - h)) - (f(x + 2 * h) - f(x - 2 * h))) / (12.0 * h);
-}
 
 // Value and slope jumps at each junction, from the two sections meeting there [mm].
 struct Jump {
@@ -198,8 +194,8 @@ TEST(S1002Blend, Smoothstep) {
     EXPECT_NEAR(b(t) + b(1.0 - t), 1.0, 1e-14) << t;
     if (t > 0.02 && t < 0.98) {
       const double h = 1e-4;
-      EXPECT_NEAR(derivative([&](double u) { return b(u); }, t, h), b(t, 1), 1e-9) << t;
-      EXPECT_NEAR(derivative([&](double u) { return b(u, 1); }, t, h), b(t, 2), 1e-8) << t;
+      EXPECT_NEAR(central_difference([&](double u) { return b(u); }, t, h), b(t, 1), 1e-9) << t;
+      EXPECT_NEAR(central_difference([&](double u) { return b(u, 1); }, t, h), b(t, 2), 1e-8) << t;
     }
   }
   EXPECT_NEAR(b(0.5, 1), 630.0 / 256.0, 1e-14);
@@ -635,14 +631,14 @@ TEST(AllProfiles, SlopeAndCurvatureAgreeWithFiniteDifferences) {
       // h = 0.1 um: the rounding of the flange-root polynomial (coefficients up to 4e3,
       // cancelling to ~10) is ~1e-11 mm, so a smaller step would measure rounding noise
       const double y = x * mm, h = 1e-7;  // [m]
-      const double fd = derivative([&](double t) { return p->height(t); }, y, h);
+      const double fd = central_difference([&](double t) { return p->height(t); }, y, h);
       const double slope = p->slope(y);
       EXPECT_NEAR(fd, slope, 1e-6 * (1.0 + std::abs(slope))) << p->name() << " at " << x;
       // in a blend (1 - b) zl + b zr the value rounding of the two formulas enters the slope
       // through b' (zr - zl) / (2w), about 1e-11 (flange root) / 4 mm: difference the slope
       // over 1 um there, so that its rounding stays below the tolerance
       const double h2 = in_blend(*p, x) ? 1e-6 : 1e-7;
-      const double fd2 = derivative([&](double t) { return p->slope(t); }, y, h2);
+      const double fd2 = central_difference([&](double t) { return p->slope(t); }, y, h2);
       const double c = p->second_derivative(y);
       EXPECT_NEAR(fd2, c, 1e-6 * (1.0 + std::abs(c))) << p->name() << " at " << x;
       ++checked;

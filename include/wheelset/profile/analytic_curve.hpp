@@ -14,6 +14,7 @@
 // Units: SI (metres) outside, millimetres inside the sections. Evaluation does not allocate.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -58,34 +59,57 @@ class AnalyticCurve {
   template <typename T>
   T derivative(const T& x, int order) const {
     if (order < 0 || order > 4) return T(0.0);
-    if (rotation_ == 0.0 && translate_y_ == 0.0 && translate_z_ == 0.0)
-      return own_derivative(x, order);
+    if (identity()) return own_derivative(x, order);
+    T out[5];
+    derivatives(x, order + 1, out);
+    return out[order];
+  }
+
+  // Z(q) and its derivatives 1 … count − 1 at q, with one solve for the parameter (orders above
+  // the 4th are not provided: 0).
+  template <typename T>
+  void derivatives(const T& x, int count, T* out) const {
+    for (int k = 5; k < count; ++k) out[k] = T(0.0);
+    count = std::min(count, 5);
+    if (identity()) {
+      for (int k = 0; k < count; ++k) out[k] = own_derivative(x, k);
+      return;
+    }
     const double p0 = parameter_at(value_of(x));
-    if (!std::isfinite(p0)) return T(std::numeric_limits<double>::quiet_NaN());
+    if (!std::isfinite(p0)) {
+      for (int k = 0; k < count; ++k) out[k] = T(std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
     // one Newton step in T: exact value (p0 converged), first-order parts of a Jet
     const double residual = lateral_at(p0) - value_of(x);
     const T p = p0 + (x - value_of(x) - residual) / (cos_ - sin_ * own_derivative(p0, 1));
-    if (order == 0) return (p + translate_y_) * sin_ + (own_derivative(p, 0) + translate_z_) * cos_;
-    T z[5];  // z^(k)(p), k = 1 … order
-    for (int k = 1; k <= order; ++k) z[k] = own_derivative(p, k);
+    out[0] = (p + translate_y_) * sin_ + (own_derivative(p, 0) + translate_z_) * cos_;
+    if (count < 2) return;
+    T z[5];  // z^(k)(p), k = 1 … count − 1
+    for (int k = 1; k < count; ++k) z[k] = own_derivative(p, k);
     // q(p): q' = cos − sin z', q^(k) = −sin z^(k); Z(p): Z' = sin + cos z', Z^(k) = cos z^(k)
     const T q1 = cos_ - sin_ * z[1], z1 = sin_ + cos_ * z[1];
     const T p1 = 1.0 / q1;  // dp/dq and its derivatives (inverse-function rule)
-    if (order == 1) return z1 * p1;
+    out[1] = z1 * p1;
+    if (count < 3) return;
     const T q2 = -sin_ * z[2], z2 = cos_ * z[2];
     const T p2 = -q2 * p1 * p1 * p1;
-    if (order == 2) return z2 * p1 * p1 + z1 * p2;
+    out[2] = z2 * p1 * p1 + z1 * p2;
+    if (count < 4) return;
     const T q3 = -sin_ * z[3], z3 = cos_ * z[3];
     const T p1_4 = p1 * p1 * p1 * p1;
     const T p3 = -q3 * p1_4 + 3.0 * q2 * q2 * p1_4 * p1;
-    if (order == 3) return z3 * p1 * p1 * p1 + 3.0 * z2 * p1 * p2 + z1 * p3;
+    out[3] = z3 * p1 * p1 * p1 + 3.0 * z2 * p1 * p2 + z1 * p3;
+    if (count < 5) return;
     const T q4 = -sin_ * z[4], z4 = cos_ * z[4];
     const T p4 = -q4 * p1_4 * p1 + 10.0 * q2 * q3 * p1_4 * p1 * p1 -
                  15.0 * q2 * q2 * q2 * p1_4 * p1 * p1 * p1;
-    return z4 * p1_4 + 6.0 * z3 * p1 * p1 * p2 + z2 * (3.0 * p2 * p2 + 4.0 * p1 * p3) + z1 * p4;
+    out[4] = z4 * p1_4 + 6.0 * z3 * p1 * p1 * p2 + z2 * (3.0 * p2 * p2 + 4.0 * p1 * p3) + z1 * p4;
   }
 
  private:
+  // Neither moved nor rotated: the sections' own curve.
+  bool identity() const { return rotation_ == 0.0 && translate_y_ == 0.0 && translate_z_ == 0.0; }
   // The section that holds y [mm]: sections are [begin, end), the last one closed; beyond the
   // ends the end sections are continued.
   const standard::Section& section_at(double y_mm) const {

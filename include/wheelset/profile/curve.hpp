@@ -144,6 +144,8 @@ class ProfileCurve {
             const double u = local - shape.knots()[i];
             for (int k = 0; k < count; ++k)
               out[k] = detail::polynomial_derivative(shape.segment_coefficients(i), u, k);
+          } else if constexpr (std::is_same_v<S, AnalyticCurve>) {
+            shape.derivatives(local, count, out);  // one parameter solve for all orders
           } else {
             for (int k = 0; k < count; ++k) out[k] = shape.derivative(local, k);
           }

@@ -190,7 +190,7 @@ inline void Track::place_rail() {
   if (const auto* analytic = std::get_if<AnalyticCurve>(&rail_input_.shape())) {
     rail_placed_ = ProfileCurve(analytic->placed(rail_input_.lateral_shift(),
                                                  rail_input_.vertical_shift(), cant),
-                                qh.front() - offset_q_, qh.back() - offset_q_, rail_input_.name())
+                                q[first], q[last], rail_input_.name())
                        .shifted(offset_q_, offset_z_);
     return;
   }
