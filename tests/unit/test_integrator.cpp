@@ -293,62 +293,6 @@ TEST(Integrator, UnrolledLuSolveEqualsEigens) {
   EXPECT_LT((x - reference).cwiseAbs().maxCoeff(), 1e-12 * reference.cwiseAbs().maxCoeff());
 }
 
-TEST(Integrator, StructuredJacobianLuSolvesAsTheDenseLu) {
-  // detail::ContactJacobianLU (the chord iteration's LU: ξ± and γ± eliminated by their unit
-  // pivots, a 6 × 6 LU for the rest) against Eigen's dense PartialPivLU on contact Jacobians of
-  // S1002/UIC60 (tread, flange root, yawed; both problems: y given and ϑ given) and of the cone
-  // on a crown; and a random matrix, which has not the structure and is factorised densely.
-  std::srand(11);
-  const ContactGeometry s1002 = test_support::s1002_uic60();
-  const ContactSolver s1002_solver(s1002), cone_solver(cone_on_crown());
-  std::vector<std::pair<const ContactSolver*, ContactState>> states;
-  // States along an orbit at 5 mm (tread, flange root, yawed, both branches of its jumps),
-  // solved again from its samples.
-  IntegratorOptions options;
-  options.relative_tolerance = 1e-8;
-  const Orbit orbit = KinematicIntegrator(s1002, options).orbit(5e-3);
-  ASSERT_TRUE(orbit.ok) << orbit.message;
-  for (std::size_t k = 0; k < orbit.trajectory.size(); k += orbit.trajectory.size() / 24) {
-    const OrbitSample& p = orbit.trajectory[k];
-    ContactState guess;
-    guess.roll = p.roll;
-    guess.X[kVertical] = p.z;
-    for (const Side side : kBothSides) {
-      guess.X[slot(kChi, side)] = p.chi[index(side)];
-      guess.X[slot(kGamma, side)] = p.gamma[index(side)];
-    }
-    states.emplace_back(&s1002_solver, s1002_solver.solve_at_lateral(p.y, p.yaw, guess));
-  }
-  ASSERT_GE(states.size(), 12u);
-  states.emplace_back(&cone_solver, cone_solver.solve(0.002, 1e-5));
-  int checked = 0;
-  for (const auto& [solver, s] : states) {
-    ASSERT_TRUE(s.ok()) << to_string(s.status) << " at y = " << s.lateral() << ", yaw " << s.yaw;
-    for (const bool lateral_given : {true, false}) {
-      Vector10<double> F;
-      Eigen::Matrix<double, 10, 10> J;
-      solver->evaluate(s, lateral_given, F, J);
-      detail::ContactJacobianLU lu;
-      EXPECT_TRUE(lu.compute(J));
-      const Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> dense(J);
-      for (int trial = 0; trial < 3; ++trial) {
-        const Vector10<double> b = Vector10<double>::Random();
-        const Vector10<double> x = lu.solve(b), reference = dense.solve(b);
-        EXPECT_LT((x - reference).cwiseAbs().maxCoeff(), 1e-9 * reference.cwiseAbs().maxCoeff());
-        EXPECT_LT((J * x - b).cwiseAbs().maxCoeff(),
-                  1e-12 * (1 + J.cwiseAbs().maxCoeff() * x.cwiseAbs().maxCoeff()));
-        ++checked;
-      }
-    }
-  }
-  EXPECT_EQ(checked, static_cast<int>(states.size()) * 2 * 3);
-  const Eigen::Matrix<double, 10, 10> a = Eigen::Matrix<double, 10, 10>::Random();
-  detail::ContactJacobianLU lu;
-  EXPECT_FALSE(lu.compute(a));
-  const Vector10<double> b = Vector10<double>::Random();
-  EXPECT_LT((a * lu.solve(b) - b).cwiseAbs().maxCoeff(), 1e-11);
-}
-
 }  // namespace
 
 }  // namespace test_integrator

@@ -75,7 +75,7 @@
 #include "wheelset/detail/format.hpp"
 #include "wheelset/error.hpp"
 #include "wheelset/motion/detail/cvode_workspace.hpp"
-#include "wheelset/motion/detail/jacobian_lu.hpp"
+#include "wheelset/motion/detail/lu_solve.hpp"
 #include "wheelset/motion/rates.hpp"
 
 namespace wheelset {
@@ -590,7 +590,7 @@ class KinematicIntegrator {
         // the tolerance (Newton's last quadratic step lands near rounding), and the rates need
         // the contact far more accurately than 1e-12 at rtol 1e-10 of small amplitudes.
         if (chord_valid_) {
-          const Vector10<double> step = chord_.solve(F);
+          const Vector10<double> step = detail::lu_solve(chord_, F);
           if (step.allFinite()) apply(step);
         }
         // The gap curvature (a minimum, not a maximum) at the state before that last step: it
@@ -605,7 +605,7 @@ class KinematicIntegrator {
         chord_valid_ = true;
       }
       previous = s.residual;
-      const Vector10<double> step = chord_.solve(F);
+      const Vector10<double> step = detail::lu_solve(chord_, F);
       if (!step.allFinite()) return full();
       apply(step);
     }
@@ -1428,8 +1428,8 @@ class KinematicIntegrator {
   detail::CvodeWorkspace cvode_;          // owns every CVODE resource
   ContactState current_;                  // warm start of every contact solve (the current branch)
   long rhs_failures_ = 0;
-  long scan_base_ = 0;               // tracker_.full_scans() at the start of the orbit
-  detail::ContactJacobianLU chord_;  // solve_state()'s LU (by the Jacobian's structure)
+  long scan_base_ = 0;  // tracker_.full_scans() at the start of the orbit
+  Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> chord_;  // solve_state()'s LU
   bool chord_valid_ = false;
   ContactState root_state_;  // the last contact solved by the root function, at (ψ, q) =
   std::array<double, 2> root_key_{std::numeric_limits<double>::quiet_NaN(), 0.0};
