@@ -92,6 +92,20 @@ class ContactSolver {
     return s;
   }
 
+  // The profile values and pose terms of one evaluation of the residual, from which jacobian()
+  // forms J without evaluating the profiles again (the chord iteration of the integrator needs
+  // J at about one residual in seven).
+  struct Linearisation {
+    double cp = 0.0, sp = 0.0, ct = 0.0, st = 0.0;  // cos, sin of ψ and ϑ
+    struct Terms {
+      double c[3], e[3];  // c_w, c_w', c_w'' at χ; c_r, c_r', c_r'' at γ
+      double cd, sd, a;   // cos δ, sin δ, −r + c_w
+      double qy, qz;      // the yawed wheel point's (y, z)
+      double my, mz, nz;  // the yawed normal's (y, z), the rotated normal's z
+    };
+    std::array<Terms, 2> side{};
+  };
+
   // Residual and Jacobian with respect to the unknowns (X, or X with y replaced by ϑ), derived
   // by hand from eqs. (1)–(4) (contact_jacobian_ad() gives the same by automatic
   // differentiation; the tests compare them).
@@ -99,30 +113,65 @@ class ContactSolver {
   void evaluate(const ContactState& s, bool lateral_given, Vector10<double>& F,
                 Eigen::Matrix<double, 10, 10>& J,
                 std::array<double, 2>* curvature = nullptr) const {
-    J.setZero();
+    Linearisation terms;
+    residual(s, F, terms, curvature);
+    jacobian(terms, lateral_given, J);
+  }
+
+  // The residual of eqs. (3)–(4) at s, and the terms of its Jacobian (jacobian()).
+  void residual(const ContactState& s, Vector10<double>& F, Linearisation& terms,
+                std::array<double, 2>* curvature = nullptr) const {
     const detail::PoseFrame<double> pose(s.yaw, s.roll, s.lateral(), s.vertical());
     const double cp = pose.cp, sp = pose.sp, ct = pose.ct, st = pose.st;
+    terms.cp = cp;
+    terms.sp = sp;
+    terms.ct = ct;
+    terms.st = st;
     for (const Side side : kBothSides) {
       const std::size_t k = index(side);
       const double sg = lateral_sign(side);
-      double c[3], e[3];  // c_w, c_w', c_w'' at χ; c_r, c_r', c_r'' at γ
+      Linearisation::Terms& t = terms.side[k];
+      double* c = t.c;  // c_w, c_w', c_w'' at χ
+      double* e = t.e;  // c_r, c_r', c_r'' at γ
       g_.wheel[k].derivatives(s.chi(side), 3, c);
       g_.rail[k].derivatives(s.gamma(side), 3, e);
       const double cd = std::cos(s.delta(side)), sd = std::sin(s.delta(side));
       const double a = -g_.r + c[0];
       const double px = a * sd, py = sg * (g_.d + s.chi(side)), pz = a * cd;
       const auto w = pose.map(px, py, pz);  // the wheel point (eq. 2)
-      const double qy = sp * px + cp * py, qz = pz;
       // The normal [σ sin δ, −c_w', σ cos δ] rotated, and its yawed part (m) for the Jacobian.
       const auto n = pose.rotate(sg * sd, -c[1], sg * cd);
-      const double my = sp * sg * sd - cp * c[1], mz = sg * cd;
-      const double ny = n[1], nz = n[2];
       const int r = residual_row(side);
       F[r + 0] = w[0] - s.xi(side);
       F[r + 1] = w[1] - sg * (g_.d + s.gamma(side));
       F[r + 2] = w[2] - (-g_.r + e[0]);
       F[r + 3] = n[0];
-      F[r + 4] = sg * ny + e[1] * nz;
+      F[r + 4] = sg * n[1] + e[1] * n[2];
+      t.cd = cd;
+      t.sd = sd;
+      t.a = a;
+      t.qy = sp * px + cp * py;
+      t.qz = pz;
+      t.my = sp * sg * sd - cp * c[1];
+      t.mz = sg * cd;
+      t.nz = n[2];
+      if (curvature) (*curvature)[k] = gap_curvature(c, e, sg, cp, sp, ct, st, cd, sd);
+    }
+  }
+
+  // The Jacobian of residual() from its terms.
+  static void jacobian(const Linearisation& terms, bool lateral_given,
+                       Eigen::Matrix<double, 10, 10>& J) {
+    J.setZero();
+    const double cp = terms.cp, sp = terms.sp, ct = terms.ct, st = terms.st;
+    for (const Side side : kBothSides) {
+      const Linearisation::Terms& t = terms.side[index(side)];
+      const double sg = lateral_sign(side);
+      const double* c = t.c;
+      const double* e = t.e;
+      const double cd = t.cd, sd = t.sd, a = t.a, qy = t.qy, qz = t.qz, my = t.my, mz = t.mz,
+                   nz = t.nz;
+      const int r = residual_row(side);
       // ∂/∂χ
       const double px_c = c[1] * sd, pz_c = c[1] * cd;
       const double qx_c = cp * px_c - sp * sg, qy_c = sp * px_c + cp * sg;
@@ -155,7 +204,6 @@ class ContactSolver {
         J(r + 1, kLateral) = 1.0;
       }
       J(r + 2, kVertical) = 1.0;
-      if (curvature) (*curvature)[k] = gap_curvature(c, e, sg, cp, sp, ct, st, cd, sd);
     }
   }
 

@@ -359,7 +359,8 @@ class ContactTracker {
     std::vector<double> chi, a, py, radius;        // grid, −r + c_w, σ(d + χ), |p̃|
     std::vector<double> wheel_slope, d_chi;        // c_w' and G_χ of the circle minimum
     std::vector<double> value, slope, delta_star;  // the grid's circle minima and their δ
-    std::vector<double> at_vertical, at_lateral;   // the running totals when each was evaluated
+    std::vector<double> at_lateral;                // T_l when each was evaluated
+    std::vector<double> key, off_key;              // examine()'s (refresh())
     std::vector<double> off_rail;  // how far beyond the rail's ends its rail point was (0: on)
     Bound step;                    // the bound of the last step
     // The bound summed over all steps since the last full scan (the bound since point k was
@@ -426,8 +427,9 @@ class ContactTracker {
     d.slope.assign(d.chi.size(), 0.0);
     d.delta_star.assign(d.chi.size(), 0.0);
     d.d_chi.assign(d.chi.size(), 0.0);
-    d.at_vertical.assign(d.chi.size(), 0.0);
     d.at_lateral.assign(d.chi.size(), 0.0);
+    d.key.assign(d.chi.size(), 0.0);
+    d.off_key.assign(d.chi.size(), std::numeric_limits<double>::infinity());
     d.blocks.assign((d.chi.size() + kBlock - 1) / kBlock, Block{});
     d.refreshed.reserve(d.chi.size());
     d.off_rail.assign(d.chi.size(), 0.0);
@@ -533,15 +535,19 @@ class ContactTracker {
   }
 
   // Evaluates grid point k at the pose of f: its gap, the rail slope bound around the rail point
-  // below it, and resets its accumulated bound.
+  // below it, and resets its accumulated bound: the keys of examine()'s tests, in which the
+  // bound since this evaluation, ΔG ≤ (T_v − T_v,k) + S (T_l − T_l,k) with the running totals T
+  // now and at k's evaluation, enters as G − ΔG ≥ key − S T_l − T_v.
   void refresh(SideGrid& d, const Frame& f, std::size_t k) const {
     const double sg = lateral_sign(d.side);
     const Table& t = tables_[index(d.side)];
     d.value[k] = grid_gap(d, f, k);
     const double qy = f.sp * d.a[k] * f.sd + f.cp * d.py[k], qz = d.a[k] * f.cd;
     d.slope[k] = t.max_slope(sg * (f.ct * qy - f.st * qz + f.y) - g_.d);
-    d.at_vertical[k] = d.total_vertical;
     d.at_lateral[k] = d.total_lateral;
+    d.key[k] = d.value[k] + d.total_vertical + d.slope[k] * d.total_lateral;
+    d.off_key[k] = d.off_rail[k] > 0 ? d.total_lateral + d.off_rail[k]
+                                     : std::numeric_limits<double>::infinity();
     d.refreshed.push_back(k);
   }
 
@@ -550,11 +556,9 @@ class ContactTracker {
     const Frame f(pose_of(s, d.side));
     d.refreshed.clear();
     for (std::size_t b = 0; b < d.blocks.size(); ++b) {
-      Block& summary = start_summary(d, b);
-      for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k) {
+      for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k)
         refresh(d, f, k);
-        summarise(d, k, summary);
-      }
+      summarise(d, b);
     }
   }
 
@@ -570,42 +574,40 @@ class ContactTracker {
   }
 
   // Evaluates again the points of block b that the bound asks for, and summarises the block.
+  // Point k is evaluated again if its lower bound G − ΔG could fall below the threshold within
+  // the next step, key − S (T_l + 2g ΔT_l) < track + T_v + 2g ΔT_v (ΔT: the last step's bound,
+  // g: CVODE's growth of the step), or if its rail point can have moved farther than the window
+  // W. A point whose rail point was off the rail has no gap to bound: it is evaluated again as
+  // soon as its rail point can have reached the rail's end (its gap there can be anything: the
+  // flange face meets the rail's flank at its edge).
   void examine(SideGrid& d, const Frame& f, std::size_t b) {
-    const double next_lateral = 2 * growth_ * d.step.lateral;
-    Block& summary = start_summary(d, b);
-    for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k) {
-      const double since_vertical = d.total_vertical - d.at_vertical[k],
-                   since_lateral = d.total_lateral - d.at_lateral[k], S = d.slope[k];
-      // A point whose rail point was off the rail has no gap to bound: it is evaluated again as
-      // soon as its rail point can have reached the rail's end (its gap there can be anything:
-      // the flange face meets the rail's flank at its edge).
-      if (since_lateral > options_.window ||
-          (d.off_rail[k] > 0 && since_lateral + next_lateral >= d.off_rail[k]) ||
-          d.value[k] - (since_vertical + S * since_lateral) <
-              options_.track + 2 * growth_ * d.step.at(S))
+    const double lateral_ahead = d.total_lateral + 2 * growth_ * d.step.lateral;
+    const double vertical_ahead = options_.track + d.total_vertical + 2 * growth_ * d.step.vertical;
+    const double window_start = d.total_lateral - options_.window;
+    for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k)
+      if (d.at_lateral[k] < window_start || d.off_key[k] <= lateral_ahead ||
+          d.key[k] - d.slope[k] * lateral_ahead < vertical_ahead)
         refresh(d, f, k);
-      summarise(d, k, summary);
-    }
+    summarise(d, b);
   }
 
-  // The summary of block b, emptied at the running totals, for summarise() to fill point by point.
-  static Block& start_summary(SideGrid& d, std::size_t b) {
+  // The summary of block b at the running totals, from its points as they are now.
+  static void summarise(SideGrid& d, std::size_t b) {
+    const double inf = std::numeric_limits<double>::infinity();
+    double lowest = inf, slope = 0.0, first = inf, off_rail = inf;
+    for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k) {
+      lowest = std::min(lowest, d.key[k] - d.slope[k] * d.total_lateral);
+      slope = std::max(slope, d.slope[k]);
+      first = std::min(first, d.at_lateral[k]);
+      off_rail = std::min(off_rail, d.off_key[k]);
+    }
     Block& s = d.blocks[b];
-    s = Block{};
     s.at_vertical = d.total_vertical;
     s.at_lateral = d.total_lateral;
-    s.lowest = std::numeric_limits<double>::infinity();
-    return s;
-  }
-
-  // Adds grid point k, as it is now, to the summary s of its block.
-  static void summarise(const SideGrid& d, std::size_t k, Block& s) {
-    const double since_vertical = d.total_vertical - d.at_vertical[k],
-                 since_lateral = d.total_lateral - d.at_lateral[k];
-    s.lowest = std::min(s.lowest, d.value[k] - (since_vertical + d.slope[k] * since_lateral));
-    s.slope = std::max(s.slope, d.slope[k]);
-    s.since_lateral = std::max(s.since_lateral, since_lateral);
-    if (d.off_rail[k] > 0) s.off_rail = std::min(s.off_rail, d.off_rail[k] - since_lateral);
+    s.lowest = lowest - d.total_vertical;
+    s.slope = slope;
+    s.since_lateral = d.total_lateral - first;
+    s.off_rail = off_rail - d.total_lateral;
   }
 
   // Picks the grid minima below the threshold (lowest kTracked) and polishes them, warm-started

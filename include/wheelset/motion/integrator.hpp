@@ -564,6 +564,7 @@ class KinematicIntegrator {
       s.roll = q;
     Vector10<double> F;
     Eigen::Matrix<double, 10, 10> J;
+    ContactSolver::Linearisation terms;  // J is formed only for a fresh factorisation
     double previous = std::numeric_limits<double>::infinity();
     std::array<double, 2> curvature{};
     bool refreshed = false;  // a fresh Jacobian after a stale one failed to contract
@@ -575,7 +576,7 @@ class KinematicIntegrator {
       }
     };
     for (s.iterations = 0; s.iterations < 8; ++s.iterations) {
-      solver_.evaluate(s, lateral, F, J, &curvature);
+      solver_.residual(s, F, terms, &curvature);
       s.residual = F.cwiseAbs().maxCoeff();
       if (!std::isfinite(s.residual) || s.residual > 1e-3) return full();  // far
       bool fresh = !chord_valid_ || s.residual > 1e-2 * previous;          // slow: a fresh Jacobian
@@ -601,6 +602,7 @@ class KinematicIntegrator {
         return s;
       }
       if (fresh) {
+        ContactSolver::jacobian(terms, lateral, J);
         chord_.compute(J);
         chord_valid_ = true;
       }
