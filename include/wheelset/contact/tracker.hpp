@@ -132,6 +132,7 @@ class ContactTracker {
   std::array<double, 2> update(const ContactState& s, double growth = 1.0) {
     growth_ = std::max(1.0, growth);
     std::array<double, 2> lowest{};
+    const detail::PoseFrame<double> pose(s.yaw, s.roll, s.lateral(), s.vertical());
     for (const Side side : kBothSides) {
       SideGrid& d = sides_[index(side)];
       const Pose p = pose_of(s, side);
@@ -146,7 +147,7 @@ class ContactTracker {
         d.total_vertical += d.step.vertical;
         d.total_lateral += d.step.lateral;
         d.refreshed.clear();
-        const Frame f(p);
+        const Frame f(pose, p);
         for (std::size_t b = 0; b < d.blocks.size(); ++b)
           if (!block_safe(d, d.blocks[b])) examine(d, f, b);
       }
@@ -238,11 +239,16 @@ class ContactTracker {
     double chi_chi = 0.0, chi_delta = 0.0, delta_delta = 0.0;  // Hessian
   };
   GapDerivatives gap_derivatives(const ContactState& s, Side side, double chi, double delta) const {
+    return gap_derivatives(detail::PoseFrame<double>(s.yaw, s.roll, s.lateral(), s.vertical()), s,
+                           side, chi, delta);
+  }
+  // The same with the pose map of s at hand (polish() evaluates it once for its iterations).
+  GapDerivatives gap_derivatives(const detail::PoseFrame<double>& pose, const ContactState& s,
+                                 Side side, double chi, double delta) const {
     const std::size_t k = index(side);
     const LocalProfile& w = g_.wheel[k];
     const LocalProfile& rl = g_.rail[k];
     const double sg = lateral_sign(side);
-    const detail::PoseFrame<double> pose(s.yaw, s.roll, s.lateral(), s.vertical());
     // (v_y, v_z) of the wheel frame vector v mapped by R1(ϑ) R3(ψ) (no translation).
     const auto map = [&](double vx, double vy, double vz) {
       const auto v = pose.rotate(vx, vy, vz);
@@ -287,11 +293,12 @@ class ContactTracker {
   // from (chi, delta); trust region 0.5 mm in χ. Not found if it leaves the profiles.
   TrackedMinimum polish(const ContactState& s, Side side, double chi, double delta) const {
     const LocalProfile& w = g_.wheel[index(side)];
+    const detail::PoseFrame<double> pose(s.yaw, s.roll, s.lateral(), s.vertical());
     TrackedMinimum out;
     const double trust = 5e-4;
     for (int it = 0; it < 12; ++it) {
       chi = std::clamp(chi, w.lower(), w.upper());
-      const GapDerivatives d = gap_derivatives(s, side, chi, delta);
+      const GapDerivatives d = gap_derivatives(pose, s, side, chi, delta);
       if (!d.valid) return {};
       const double gc = d.d_chi, gd = d.d_delta, hcc = d.chi_chi, hdd = d.delta_delta,
                    hcd = d.chi_delta, G = d.gap;
@@ -381,6 +388,12 @@ class ContactTracker {
   struct Frame : detail::PoseFrame<double> {
     explicit Frame(const Pose& p)
         : detail::PoseFrame<double>(p.yaw, p.roll, p.y, p.z),
+          sd(std::sin(p.delta)),
+          cd(std::cos(p.delta)),
+          delta(p.delta) {}
+    // With the pose map of p at hand (both sides share it).
+    Frame(const detail::PoseFrame<double>& pose, const Pose& p)
+        : detail::PoseFrame<double>(pose),
           sd(std::sin(p.delta)),
           cd(std::cos(p.delta)),
           delta(p.delta) {}
