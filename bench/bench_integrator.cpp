@@ -36,12 +36,13 @@ ContactGeometry analytic() {
 }
 
 void periods(benchmark::State& state, const ContactGeometry& g, bool jumps, double amplitude, int n,
-             bool scan_every_step = false) {
+             bool scan_every_step = false, bool time_stages = false) {
   IntegratorOptions o;
   o.relative_tolerance = 1e-10;
   o.record_trajectory = false;
   o.detect_jumps = jumps;
   o.tracker.every_step = scan_every_step;
+  o.time_stages = time_stages;
   KinematicIntegrator it(g, o);
   Orbit last;
   for (auto _ : state) {
@@ -54,6 +55,19 @@ void periods(benchmark::State& state, const ContactGeometry& g, bool jumps, doub
   state.counters["rhs"] = static_cast<double>(last.rhs_evaluations);
   state.counters["jumps"] = static_cast<double>(last.jumps.size());
   state.counters["scans"] = static_cast<double>(last.full_scans);
+  if (!time_stages) return;
+  // Seconds per step of the last orbit (printed with an SI prefix: 2u is 2 µs): the contact
+  // solves and rates of the right-hand sides, the root functions (a contact solve at each step's
+  // end and the event values), the tracker's update after each step, and the rest (CVODE's own
+  // work and the switches), to set against CVODE alone (BM_CvodeAlone_*, time_per_step).
+  const OrbitStages& t = last.stages;
+  const double steps = static_cast<double>(last.steps);
+  state.counters["rhs_per_step"] = t.right_hand_sides / steps;
+  state.counters["roots_per_step"] = t.root_functions / steps;
+  state.counters["tracker_per_step"] = t.tracker / steps;
+  state.counters["rest_per_step"] =
+      (t.total - t.right_hand_sides - t.root_functions - t.tracker) / steps;
+  state.counters["total_per_step"] = t.total / steps;
 }
 void hundred_periods(benchmark::State& state, const ContactGeometry& g, bool jumps) {
   periods(state, g, jumps, 1e-3, 100);
@@ -70,6 +84,17 @@ void BM_Analytic_100Periods(benchmark::State& state) {
 void BM_Analytic_100Periods_NoJumpEvents(benchmark::State& state) {
   static const ContactGeometry g = analytic();
   hundred_periods(state, g, false);
+}
+
+// The same two orbits with their stages timed (IntegratorOptions::time_stages): the overhead per
+// step above CVODE, by stage (the counters *_per_step).
+void BM_S1002_100Periods_Stages(benchmark::State& state) {
+  static const ContactGeometry g = s1002();
+  periods(state, g, true, 1e-3, 100, false, true);
+}
+void BM_Analytic_100Periods_Stages(benchmark::State& state) {
+  static const ContactGeometry g = analytic();
+  periods(state, g, true, 1e-3, 100, false, true);
 }
 
 // The reference configuration: the whole tracker grid after every step.
@@ -252,6 +277,16 @@ BENCHMARK(BM_Analytic_100Periods)
 BENCHMARK(BM_Analytic_100Periods_NoJumpEvents)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_S1002_100Periods_Stages)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_Analytic_100Periods_Stages)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_CvodeAlone_Oscillator_100Periods)
     ->Unit(benchmark::kMillisecond)

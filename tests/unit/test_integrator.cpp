@@ -269,6 +269,33 @@ TEST(Integrator, AnOverlapWithoutAMinimumStopsTheOrbit) {
   EXPECT_EQ(c.stop.reason, OrbitEnd::kNone);
 }
 
+TEST(Integrator, TimedStagesLeaveTheOrbitUnchanged) {
+  // IntegratorOptions::time_stages (the benchmarks' overhead per step) only reads the clock: the
+  // orbit is the same bit for bit, the stages are positive and within the orbit's total, and
+  // they are zeros without the option.
+  const ContactGeometry g = test_support::s1002_uic60();
+  IntegratorOptions plain;
+  plain.relative_tolerance = 1e-9;
+  IntegratorOptions timed = plain;
+  timed.time_stages = true;
+  const Orbit a = KinematicIntegrator(g, plain).orbit(3e-3);
+  const Orbit b = KinematicIntegrator(g, timed).orbit(3e-3);
+  ASSERT_TRUE(a.ok) << a.message;
+  ASSERT_TRUE(b.ok) << b.message;
+  EXPECT_GT(a.jumps.size(), 0u);
+  EXPECT_EQ(a.period, b.period);
+  EXPECT_EQ(a.wavelength, b.wavelength);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.jumps.size(), b.jumps.size());
+  EXPECT_EQ(a.stages.total, 0.0);
+  EXPECT_EQ(a.stages.right_hand_sides + a.stages.root_functions + a.stages.tracker, 0.0);
+  const OrbitStages& t = b.stages;
+  EXPECT_GT(t.right_hand_sides, 0.0);
+  EXPECT_GT(t.root_functions, 0.0);
+  EXPECT_GT(t.tracker, 0.0);
+  EXPECT_LE(t.right_hand_sides + t.root_functions + t.tracker, t.total);
+}
+
 TEST(Integrator, UnrolledLuSolveEqualsEigens) {
   // detail::lu_solve (the chord iteration's solve) against PartialPivLU::solve on random 10 × 10
   // systems that need pivoting, and on a contact Jacobian.

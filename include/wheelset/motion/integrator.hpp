@@ -59,6 +59,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -136,6 +137,19 @@ struct IntegratorOptions {
   // reversible: backwards, the contact would stay on the other branch) or a missed jump: the
   // orbit then runs its full period, as without the option (Orbit::by_reversibility says which).
   bool half_period = false;
+  // Time the right-hand sides, the root functions and the tracker's updates (Orbit::stages),
+  // for the benchmarks' overhead per step above CVODE. Off by default: the clock costs about
+  // 2 % of a step.
+  bool time_stages = false;
+};
+
+// Where an orbit's time went (IntegratorOptions::time_stages) [s of wall time]: the CVODE
+// callbacks and the tracker. The rest of the orbit is CVODE's own work and the switches.
+struct OrbitStages {
+  double right_hand_sides = 0.0;  // contact solves and rates (eq. 5)
+  double root_functions = 0.0;    // contact solves at the step ends and the event values
+  double tracker = 0.0;           // the competing minima's updates after each step (track())
+  double total = 0.0;             // the whole orbit
 };
 
 // Why an orbit ended before it closed, where the integrator can tell (Orbit::stop).
@@ -206,6 +220,7 @@ struct Orbit {
   // Ended after half its period (IntegratorOptions::half_period): `jumps`, the counters and the
   // trajectory are the first half's; the closure is the mirror check (NaN if not symmetric).
   bool by_reversibility = false;
+  OrbitStages stages;  // with IntegratorOptions::time_stages (else zeros)
 };
 
 struct BackbonePoint {
@@ -673,8 +688,31 @@ class KinematicIntegrator {
     return s;
   }
 
+  // Adds the wall time of its scope to *total (nothing if total is null).
+  class StageClock {
+   public:
+    explicit StageClock(double* total)
+        : total_(total),
+          start_(total ? std::chrono::steady_clock::now()
+                       : std::chrono::steady_clock::time_point{}) {}
+    ~StageClock() {
+      if (total_)
+        *total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+    StageClock(const StageClock&) = delete;
+    StageClock& operator=(const StageClock&) = delete;
+
+   private:
+    double* total_;
+    std::chrono::steady_clock::time_point start_;
+  };
+  double* stage(double OrbitStages::*member) {
+    return options_.time_stages ? &(stages_.*member) : nullptr;
+  }
+
   static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
     auto* self = static_cast<KinematicIntegrator*>(data);
+    const StageClock clock(self->stage(&OrbitStages::right_hand_sides));
     const double* u = N_VGetArrayPointer(y);
     double* du = N_VGetArrayPointer(ydot);
     const ContactState s = self->solve_state(u[0], u[1], self->current_);
@@ -696,6 +734,7 @@ class KinematicIntegrator {
 
   static int roots(sunrealtype, N_Vector y, sunrealtype* g, void* data) {
     auto* self = static_cast<KinematicIntegrator*>(data);
+    const StageClock clock(self->stage(&OrbitStages::root_functions));
     const double* u = N_VGetArrayPointer(y);
     g[kPhaseYaw] = u[0];
     g[kPhaseCoordinate] = u[1];
@@ -842,6 +881,14 @@ class KinematicIntegrator {
   // the contact branch, half-period crossings: handle_events()) or a plain step (the tracker:
   // track()); finish() evaluates the period, wavelength and closure.
   void run(const ContactState& start, int phase_root, int periods, Orbit& out) {
+    stages_ = {};
+    {
+      const StageClock clock(stage(&OrbitStages::total));
+      run_steps(start, phase_root, periods, out);
+    }
+    out.stages = stages_;
+  }
+  void run_steps(const ContactState& start, int phase_root, int periods, Orbit& out) {
     double* u = N_VGetArrayPointer(cvode_.state());
     if (!start_orbit(start, phase_root, u, out)) return;
     const int needed = 2 * periods;
@@ -886,7 +933,11 @@ class KinematicIntegrator {
         }
       } else {
         const std::size_t jumps = out.jumps.size();
-        if (options_.detect_jumps && s.ok() && !track(t_before, t, u, s, out)) {
+        const bool tracked = [&] {
+          const StageClock clock(stage(&OrbitStages::tracker));
+          return !(options_.detect_jumps && s.ok()) || track(t_before, t, u, s, out);
+        }();
+        if (!tracked) {
           finish(out, t, u, periods, false);
           return;
         }
@@ -1431,6 +1482,7 @@ class KinematicIntegrator {
   ContactState current_;                  // warm start of every contact solve (the current branch)
   long rhs_failures_ = 0;
   long scan_base_ = 0;  // tracker_.full_scans() at the start of the orbit
+  OrbitStages stages_;  // this orbit's, with options_.time_stages
   Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> chord_;  // solve_state()'s LU
   bool chord_valid_ = false;
   ContactState root_state_;  // the last contact solved by the root function, at (ψ, q) =
