@@ -1,7 +1,9 @@
 // Benchmarks of the nonlinear orbit integration (issue target: 100 periods at 1 mm lateral
 // amplitude, relative tolerance 1e-10, ≤ 25 ms). S1002/UIC60 at 1:40 (four contact jumps per
 // period) and an analytic pair (the paper's polynomials), with and without the jump events; the
-// reference configuration that scans the whole wheel after every step; the parts of one step.
+// reference configuration that scans the whole wheel after every step; the parts of one step;
+// the overhead per step by stage (*_Stages) and CVODE alone (BM_CvodeAlone_*), the floor the
+// orbits' cost per step is measured against (issue 15: at most 2.5 ×).
 // Each benchmark reports the median of its repetitions (with mean, stddev, cv).
 // Run: build/bench/bench_integrator
 #include <benchmark/benchmark.h>
