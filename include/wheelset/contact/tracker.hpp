@@ -383,14 +383,9 @@ class ContactTracker {
     double lowest_value = std::numeric_limits<double>::infinity();
     std::size_t lowest_point = 0;
   };
-  // Sines and cosines of a pose.
   // The pose map (contact/detail/pose_frame.hpp) and the contact's δ of one side.
   struct Frame : detail::PoseFrame<double> {
-    explicit Frame(const Pose& p)
-        : detail::PoseFrame<double>(p.yaw, p.roll, p.y, p.z),
-          sd(std::sin(p.delta)),
-          cd(std::cos(p.delta)),
-          delta(p.delta) {}
+    explicit Frame(const Pose& p) : Frame(detail::PoseFrame<double>(p.yaw, p.roll, p.y, p.z), p) {}
     // With the pose map of p at hand (both sides share it).
     Frame(const detail::PoseFrame<double>& pose, const Pose& p)
         : detail::PoseFrame<double>(pose),
@@ -569,10 +564,14 @@ class ContactTracker {
     const Frame f(pose_of(s, d.side));
     d.refreshed.clear();
     for (std::size_t b = 0; b < d.blocks.size(); ++b) {
-      for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k)
-        refresh(d, f, k);
+      for (std::size_t k = b * kBlock; k < block_end(d, b); ++k) refresh(d, f, k);
       summarise(d, b);
     }
+  }
+
+  // One past the last grid point of block b.
+  static std::size_t block_end(const SideGrid& d, std::size_t b) {
+    return std::min(d.chi.size(), (b + 1) * kBlock);
   }
 
   // True if no point of block b can need an evaluation at this step (the tests of examine(),
@@ -597,7 +596,7 @@ class ContactTracker {
     const double lateral_ahead = d.total_lateral + 2 * growth_ * d.step.lateral;
     const double vertical_ahead = options_.track + d.total_vertical + 2 * growth_ * d.step.vertical;
     const double window_start = d.total_lateral - options_.window;
-    for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k)
+    for (std::size_t k = b * kBlock; k < block_end(d, b); ++k)
       if (d.at_lateral[k] < window_start || d.off_key[k] <= lateral_ahead ||
           d.key[k] - d.slope[k] * lateral_ahead < vertical_ahead)
         refresh(d, f, k);
@@ -608,7 +607,7 @@ class ContactTracker {
   static void summarise(SideGrid& d, std::size_t b) {
     const double inf = std::numeric_limits<double>::infinity();
     double lowest = inf, slope = 0.0, first = inf, off_rail = inf;
-    for (std::size_t k = b * kBlock; k < std::min(d.chi.size(), (b + 1) * kBlock); ++k) {
+    for (std::size_t k = b * kBlock; k < block_end(d, b); ++k) {
       lowest = std::min(lowest, d.key[k] - d.slope[k] * d.total_lateral);
       slope = std::max(slope, d.slope[k]);
       first = std::min(first, d.at_lateral[k]);

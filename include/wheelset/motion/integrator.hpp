@@ -139,7 +139,7 @@ struct IntegratorOptions {
   bool half_period = false;
   // Time the right-hand sides, the root functions and the tracker's updates (Orbit::stages),
   // for the benchmarks' overhead per step above CVODE. Off by default: the clock costs about
-  // 2 % of a step.
+  // 1 % of a step.
   bool time_stages = false;
 };
 
@@ -880,6 +880,7 @@ class KinematicIntegrator {
   // `phase_root`; then one CVODE step at a time, each accepted step either an event (switches of
   // the contact branch, half-period crossings: handle_events()) or a plain step (the tracker:
   // track()); finish() evaluates the period, wavelength and closure.
+  // run() times it where IntegratorOptions::time_stages asks (Orbit::stages); run_steps() runs it.
   void run(const ContactState& start, int phase_root, int periods, Orbit& out) {
     stages_ = {};
     {
