@@ -97,6 +97,10 @@ class ContactSolver {
   // J at about one residual in seven).
   struct Linearisation {
     double cp = 0.0, sp = 0.0, ct = 0.0, st = 0.0;  // cos, sin of ψ and ϑ
+    // The ψ and ϑ they belong to: a residual at the same angle takes them from here (the chord
+    // iteration keeps ψ, or ϑ, over its residuals).
+    double yaw = std::numeric_limits<double>::quiet_NaN();
+    double roll = std::numeric_limits<double>::quiet_NaN();
     struct Terms {
       double c[3], e[3];  // c_w, c_w', c_w'' at χ; c_r, c_r', c_r'' at γ
       double cd, sd, a;   // cos δ, sin δ, −r + c_w
@@ -118,15 +122,23 @@ class ContactSolver {
     jacobian(terms, lateral_given, J);
   }
 
-  // The residual of eqs. (3)–(4) at s, and the terms of its Jacobian (jacobian()).
+  // The residual of eqs. (3)–(4) at s, and the terms of its Jacobian (jacobian()). The cosines
+  // and sines of ψ and ϑ are taken from `terms` where its angles are those of s.
   void residual(const ContactState& s, Vector10<double>& F, Linearisation& terms,
                 std::array<double, 2>* curvature = nullptr) const {
-    const detail::PoseFrame<double> pose(s.yaw, s.roll, s.lateral(), s.vertical());
+    if (!(s.yaw == terms.yaw)) {
+      terms.cp = std::cos(s.yaw);
+      terms.sp = std::sin(s.yaw);
+      terms.yaw = s.yaw;
+    }
+    if (!(s.roll == terms.roll)) {
+      terms.ct = std::cos(s.roll);
+      terms.st = std::sin(s.roll);
+      terms.roll = s.roll;
+    }
+    const detail::PoseFrame<double> pose(terms.cp, terms.sp, terms.ct, terms.st, s.lateral(),
+                                         s.vertical());
     const double cp = pose.cp, sp = pose.sp, ct = pose.ct, st = pose.st;
-    terms.cp = cp;
-    terms.sp = sp;
-    terms.ct = ct;
-    terms.st = st;
     for (const Side side : kBothSides) {
       const std::size_t k = index(side);
       const double sg = lateral_sign(side);
@@ -266,9 +278,11 @@ class ContactSolver {
   void newton(ContactState& s, bool lateral_given) const {
     Vector10<double> F;
     Eigen::Matrix<double, 10, 10> J;
+    Linearisation terms;  // kept: the iterations share ψ (and ϑ or y)
     s.status = ContactStatus::kNotConverged;
     for (s.iterations = 0; s.iterations <= options_.max_iterations; ++s.iterations) {
-      evaluate(s, lateral_given, F, J);
+      residual(s, F, terms);
+      jacobian(terms, lateral_given, J);
       s.residual = F.cwiseAbs().maxCoeff();
       if (!std::isfinite(s.residual)) break;
       if (s.residual < options_.tolerance) {

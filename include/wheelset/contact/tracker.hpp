@@ -463,11 +463,20 @@ class ContactTracker {
       t.block_slope.push_back(1.05 * s + 1e-3);  // the Hermite slope between samples, margin
     }
     t.per_block = per_block;
+    // The maxima over three neighbouring blocks b − 1, b, b + 1 for b = −1 … nb (max_slope()).
+    const long nb = static_cast<long>(t.block_slope.size());
+    for (long b = -1; b <= nb; ++b) {
+      double s = 0.0;
+      for (long j = std::max(0L, b - 1); j <= std::min(nb - 1, b + 1); ++j)
+        s = std::max(s, t.block_slope[static_cast<std::size_t>(j)]);
+      t.window_slope.push_back(s);
+    }
   }
 
   struct Table {
     double lower = 0.0, upper = 0.0, step = 1.0;
     std::vector<double> value, slope, block_slope;
+    std::vector<double> window_slope;  // [b + 1]: the largest block_slope of blocks b − 1 … b + 1
     int per_block = 1;
     // c_r, c_r', c_r'' of the cubic Hermite interpolant at u; beyond the ends, the end tangent.
     void evaluate(double u, double* e) const {
@@ -489,14 +498,11 @@ class ContactTracker {
           ((6 * t2 - 6 * t) * (v0 - v1) + (3 * t2 - 4 * t + 1) * m0 + (3 * t2 - 2 * t) * m1) / step;
       e[2] = ((12 * t - 6) * (v0 - v1) + (6 * t - 4) * m0 + (6 * t - 2) * m1) / (step * step);
     }
-    // The largest |c_r'| within ±window of u (a block maximum, three blocks).
+    // The largest |c_r'| within ±window of u (a block maximum, three blocks; 0 beyond them).
     double max_slope(double u) const {
       const long b = static_cast<long>((u - lower) / step) / per_block;
       const long nb = static_cast<long>(block_slope.size());
-      double s = 0.0;
-      for (long j = std::max(0L, b - 1); j <= std::min(nb - 1, b + 1); ++j)
-        s = std::max(s, block_slope[static_cast<std::size_t>(j)]);
-      return s;
+      return b < -1 || b > nb ? 0.0 : window_slope[static_cast<std::size_t>(b + 1)];
     }
   };
 

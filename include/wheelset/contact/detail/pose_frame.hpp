@@ -26,6 +26,11 @@ struct PoseFrame {
     st = sin(roll);
   }
 
+  // From the cosines and sines at hand (the same values: cos and sin are deterministic).
+  PoseFrame(const T& cos_yaw, const T& sin_yaw, const T& cos_roll, const T& sin_roll,
+            const T& lateral, const T& vertical)
+      : cp(cos_yaw), sp(sin_yaw), ct(cos_roll), st(sin_roll), y(lateral), z(vertical) {}
+
   // R1(ϑ) R3(ψ) v: a vector of the wheel frame (a normal, a tangent), not translated.
   std::array<T, 3> rotate(const T& vx, const T& vy, const T& vz) const {
     const T qx = cp * vx - sp * vy, qy = sp * vx + cp * vy;
