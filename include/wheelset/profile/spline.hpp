@@ -119,11 +119,20 @@ class QuinticSpline {
     if (x >= knots_.back()) return last;
     const auto b = std::min(static_cast<std::size_t>((x - knots_.front()) * bucket_scale_),
                             bucket_.size() - 2);
-    const auto first = knots_.begin() + static_cast<std::ptrdiff_t>(bucket_[b]);
-    const auto end =
-        knots_.begin() + static_cast<std::ptrdiff_t>(std::min(bucket_[b + 1] + 2, knots_.size()));
-    const auto i = std::distance(knots_.begin(), std::upper_bound(first, end, x)) - 1;
-    return std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(i, 0)), last);
+    // The last knot ≤ x in [bucket_[b], bucket_[b + 1] + 2), as std::upper_bound finds it; a
+    // bucket of a few knots (one bucket per segment: the usual case) is walked, at a third of
+    // the cost, a crowded one (clustered knots) searched.
+    std::size_t i = bucket_[b];
+    const std::size_t end = std::min(bucket_[b + 1] + 2, knots_.size());
+    if (end - i > 16) {
+      const auto at = std::upper_bound(knots_.begin() + static_cast<std::ptrdiff_t>(i),
+                                       knots_.begin() + static_cast<std::ptrdiff_t>(end), x);
+      const auto j = std::distance(knots_.begin(), at) - 1;
+      return std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(j, 0)), last);
+    }
+    if (x < knots_[i]) return std::min(i > 0 ? i - 1 : 0, last);  // rounding of the bucket index
+    while (i + 1 < end && !(x < knots_[i + 1])) ++i;
+    return std::min(i, last);
   }
 
  private:
