@@ -9,6 +9,7 @@
 #include <future>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "wheelset/io/any.hpp"
@@ -143,8 +144,16 @@ void finish_uncertainty(const Options& o, Result& res,
 
 // The futures of the stages that run in parallel (std::async) beside compute()'s thread. Their
 // order is that of the locals they replace: destroyed (and so waited for) in reverse.
+// The contact-function table's stage. For a local pair at zero yaw it also gives the conicity of
+// its rigid wheelset's dr (from that table, on the table's thread: the main thread then has
+// nothing left to compute for it).
+struct FunctionsStage {
+  ContactFunctionTable table;
+  std::optional<std::vector<ConicityPoint>> conicity;
+};
 struct NominalStages {
-  std::future<ContactFunctionTable> functions;
+  std::future<FunctionsStage> functions;
+  std::optional<std::vector<ConicityPoint>> local_conicity;  // FunctionsStage::conicity
   std::future<DeltaRTable> en15302;
   std::future<std::vector<ReplicaNumbers>> replicas;
   std::chrono::steady_clock::time_point replicas_started;
@@ -176,7 +185,11 @@ void start_local_stages(const Options& o, Result& res, NominalStages& stages) {
   res.geometry = local_geometry(res.local_spec);
   res.contact = local_contact(res.geometry);
   stages.functions = std::async(stage_policy(o), [&res] {
-    return ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep, res.yaw);
+    FunctionsStage f{ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep, res.yaw),
+                     std::nullopt};
+    if (res.yaw.at_zero == 0.0 && res.yaw.per_metre == 0.0)
+      f.conicity = conicity_table(rigid_delta_r(f.table));
+    return f;
   });
   res.conicity_source = "rigid rolling wheelset dr (local profiles: no EN 15302 set-up)";
 }
@@ -221,9 +234,10 @@ void start_measured_stages(const Options& o, Result& res, NominalStages& stages)
   }
   if (o.exact_3d)
     stages.functions = std::async(stage_policy(o), [&res] {
-      return ContactFunctions(*res.track, res.contact,
-                              contact_options(res.wheel_noise, res.rail_noise))
-          .table(kTableHalfWidth, kTableStep, res.yaw);
+      return FunctionsStage{ContactFunctions(*res.track, res.contact,
+                                             contact_options(res.wheel_noise, res.rail_noise))
+                                .table(kTableHalfWidth, kTableStep, res.yaw),
+                            std::nullopt};
     });
   if (o.en15302)
     stages.en15302 = std::async(stage_policy(o), [&res] {
@@ -363,6 +377,10 @@ void compute_poses(Result& res, const std::vector<std::pair<double, double>>& po
 // the smoothing check.
 void finish_conicity(Result& res, NominalStages& stages) {
   if (res.local) {
+    if (stages.local_conicity) {  // from the yaw-0 table, on its thread
+      res.conicity = std::move(*stages.local_conicity);
+      return;
+    }
     // The conicity is a yaw-0 property: from a yaw-0 table when the table is yawed.
     res.conicity = conicity_table(
         rigid_delta_r(res.yaw.at_zero == 0.0 && res.yaw.per_metre == 0.0
@@ -582,7 +600,9 @@ Result compute(const Options& o,
     mark_rough_orbits(res);
   }
   if (stages.functions.valid()) {
-    res.functions = stages.functions.get();
+    FunctionsStage functions = stages.functions.get();
+    res.functions = std::move(functions.table);
+    stages.local_conicity = std::move(functions.conicity);
     timed("contact functions");
   }
   if (!poses.empty()) {
@@ -590,7 +610,7 @@ Result compute(const Options& o,
     timed("poses");
   }
   finish_conicity(res, stages);
-  timed("waiting for contact functions, EN 15302 dr, smoothing check");
+  timed("conicity (waiting for EN 15302 dr, smoothing check)");
   set_exact_conicity(res);
   add_result_warnings(res);
   if (res.local) replica_count(o, res);  // none: says so if they were asked for

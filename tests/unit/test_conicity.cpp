@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 // One namespace per file: the folder is compiled as one unity translation unit.
 namespace test_conicity {
@@ -51,6 +52,34 @@ TEST(Conicity, IntegralIsExactForPiecewiseLinear) {
   EXPECT_DOUBLE_EQ(dr.integral(0.0), -1.5);        // ∫_{−1}^{0} 3y dy (a triangle below 0)
   EXPECT_DOUBLE_EQ(dr.integral(2.0), -1.5 + 1.0);  // + ∫_0^2 y/2 dy
   EXPECT_DOUBLE_EQ(dr(1.0), 0.5);
+}
+
+TEST(Conicity, ScanLookupsEqualTheSearchedOnes) {
+  // Δr and S along a scan (the interval walked on from the last one) against the searched
+  // lookups, bit for bit: non-uniform knots, a scan from below the table to beyond its end that
+  // repeats values and hits every knot, and a hint from a larger y (searched again).
+  std::vector<double> y, d;
+  for (int i = 0; i < 40; ++i) {
+    y.push_back(1e-3 * (i + 0.02 * i * i));
+    d.push_back(std::sin(30.0 * y.back()) - 0.3);
+  }
+  const DeltaRFunction dr(y, d);
+  std::vector<double> scan = {-1e-3, y.front()};
+  for (std::size_t i = 0; i + 1 < y.size(); ++i) {
+    scan.push_back(y[i]);
+    scan.push_back(y[i]);
+    scan.push_back(0.3 * y[i] + 0.7 * y[i + 1]);
+  }
+  scan.push_back(y.back());
+  scan.push_back(y.back() + 5e-3);
+  std::size_t at_value = 0, at_integral = 0;
+  for (const double v : scan) {
+    EXPECT_EQ(dr(v, at_value), dr(v)) << v;
+    EXPECT_EQ(dr.integral(v, at_integral), dr.integral(v)) << v;
+  }
+  std::size_t from_above = y.size() - 2;
+  EXPECT_EQ(dr.integral(y[3], from_above), dr.integral(y[3]));
+  EXPECT_EQ(from_above, 3u);
 }
 
 TEST(Conicity, NoRestoringDeltaRIsRefused) {

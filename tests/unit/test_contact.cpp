@@ -93,6 +93,29 @@ TEST(Contact, GapCurvatureOnRequestMatchesSecondDifferences) {
   }
 }
 
+TEST(Contact, CircleMinimumDoesNotDependOnTheCallBefore) {
+  // SideGap::circle keeps the sines and cosines of its δ samples from the call before: the
+  // results equal those of a fresh SideGap whatever came before, and the vertex of the parabola
+  // through the gaps of its three samples (operator(), on the rail here).
+  const ContactSolver solver(paper_polynomials());
+  const ContactState s = solver.solve(0.004, 5e-5);
+  ASSERT_TRUE(s.ok()) << to_string(s.status);
+  for (const Side side : kBothSides) {
+    const SideGap kept(solver.geometry(), s, side);
+    const double chi = s.chi(side) + 3e-3;
+    for (const double guess : {s.delta(side), 0.01, s.delta(side), -0.02, 0.01}) {
+      const auto [value, delta] = kept.circle(chi, guess);
+      const auto fresh = SideGap(solver.geometry(), s, side).circle(chi, guess);
+      EXPECT_EQ(value, fresh.first) << guess;
+      EXPECT_EQ(delta, fresh.second) << guess;
+      const double step = 0.02, gm = kept(chi, guess - step), g0 = kept(chi, guess),
+                   gp = kept(chi, guess + step);
+      EXPECT_EQ(delta, guess + step * 0.5 * (gm - gp) / (gp - 2 * g0 + gm)) << guess;
+      EXPECT_EQ(value, kept(chi, delta)) << guess;
+    }
+  }
+}
+
 TEST(Contact, MirrorSymmetry) {
   // Reflection e2 → −e2 maps (ψ, ϑ) to (−ψ, −ϑ), y to −y and exchanges the sides.
   for (const auto& g : {cone_on_crown(), paper_polynomials(), s1002_uic60()}) {

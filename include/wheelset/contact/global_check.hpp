@@ -35,7 +35,9 @@ class SideGap {
         sigma_(lateral_sign(side)),
         pose_(s.yaw, s.roll, s.lateral(), s.vertical()) {}
 
-  double operator()(double chi, double delta) const { return gap(chi, delta, false); }
+  double operator()(double chi, double delta) const {
+    return gap(radius(chi), chi, Angle(delta), false);
+  }
 
   // The smallest gap of the wheel circle χ over δ, and where: δ = 0 by symmetry when ψ = 0, else
   // the vertex of a parabola through three δ samples about `delta_guess`. The samples may lie
@@ -43,26 +45,45 @@ class SideGap {
   // above the rail. (Under yaw a circle's lowest point lies up to a millimetre beside the point
   // at the contact's δ: on the S1002 flange face at 1:20, 12.15 mm, against the gauge-side end of
   // the placed 60E1, the circle minimum is on the rail while the point at the contact's δ is not.)
+  // A scan passes the same `delta_guess` for every circle: the samples' sines and cosines are
+  // kept from the last call (a SideGap is a temporary of one pose and one thread).
   std::pair<double, double> circle(double chi, double delta_guess) const {
-    if (s_.yaw == 0.0) return {(*this)(chi, 0.0), 0.0};
+    const double a = radius(chi);  // one wheel evaluation for the circle's samples
+    if (s_.yaw == 0.0) return {gap(a, chi, Angle(0.0), false), 0.0};
     const double step = 0.02;
-    const double gm = gap(chi, delta_guess - step, true), g0 = gap(chi, delta_guess, true),
-                 gp = gap(chi, delta_guess + step, true);
+    if (!(delta_guess == samples_guess_)) {
+      samples_guess_ = delta_guess;
+      samples_ = {Angle(delta_guess - step), Angle(delta_guess), Angle(delta_guess + step)};
+    }
+    const double gm = gap(a, chi, samples_[0], true), g0 = gap(a, chi, samples_[1], true),
+                 gp = gap(a, chi, samples_[2], true);
     const double curvature = gp - 2 * g0 + gm;
     if (!(curvature > 0) || !std::isfinite(curvature))
-      return {(*this)(chi, delta_guess), delta_guess};
+      return {gap(a, chi, samples_[1], false), delta_guess};
     const double delta = delta_guess + step * 0.5 * (gm - gp) / curvature;
-    return {(*this)(chi, delta), delta};
+    return {gap(a, chi, Angle(delta), false), delta};
   }
 
  private:
-  // G(χ, δ); where no rail lies below the point, +∞, or with `extended` the gap to the rail's
-  // end tangent continued.
-  double gap(double chi, double delta, bool extended) const {
+  // δ with its sine and cosine (the bottom of the circle, δ = 0, exactly: sin 0, cos 1).
+  struct Angle {
+    Angle() = default;
+    explicit Angle(double delta)
+        : bottom(delta == 0.0),
+          sin(bottom ? 0.0 : std::sin(delta)),
+          cos(bottom ? 1.0 : std::cos(delta)) {}
+    bool bottom = true;
+    double sin = 0.0, cos = 1.0;
+  };
+
+  // a = −r + c_w(χ): minus the radius of the wheel circle χ.
+  double radius(double chi) const { return -g_.r + g_.wheel[index(side_)].value(chi); }
+
+  // G(χ, δ) on that circle; where no rail lies below the point, +∞, or with `extended` the gap
+  // to the rail's end tangent continued.
+  double gap(double a, double chi, const Angle& delta, bool extended) const {
     const std::size_t k = index(side_);
-    const double a = -g_.r + g_.wheel[k].value(chi);
-    const bool bottom = delta == 0.0;
-    const double px = bottom ? 0.0 : a * std::sin(delta), pz = bottom ? a : a * std::cos(delta);
+    const double px = delta.bottom ? 0.0 : a * delta.sin, pz = delta.bottom ? a : a * delta.cos;
     const auto w = pose_.map(px, sigma_ * (g_.d + chi), pz);
     const double wy = w[1], wz = w[2];
     const LocalProfile& rail = g_.rail[k];
@@ -78,6 +99,8 @@ class SideGap {
   Side side_;
   double sigma_;
   detail::PoseFrame<double> pose_;
+  mutable double samples_guess_ = std::numeric_limits<double>::quiet_NaN();  // circle()'s
+  mutable std::array<Angle, 3> samples_{};
 };
 
 inline double wheel_rail_gap(const ContactGeometry& g, const ContactState& s, Side side, double chi,

@@ -58,18 +58,13 @@ class DeltaRFunction {
   const std::string& source() const { return source_; }
 
   // Δr(y): linear between points, linearly extrapolated beyond the ends.
-  double operator()(double y) const {
-    const std::size_t i = interval(y);
-    const double t = (y - y_[i]) / (y_[i + 1] - y_[i]);
-    return dr_[i] + t * (dr_[i + 1] - dr_[i]);
-  }
+  double operator()(double y) const { return value_in(y, interval(y)); }
   // S(y) = ∫_{y_0}^{y} Δr, exact for the piecewise-linear Δr.
-  double integral(double y) const {
-    const std::size_t i = interval(y);
-    const double u = y - y_[i];
-    const double slope = (dr_[i + 1] - dr_[i]) / (y_[i + 1] - y_[i]);
-    return s_[i] + dr_[i] * u + 0.5 * slope * u * u;
-  }
+  double integral(double y) const { return integral_in(y, interval(y)); }
+  // The same two along a scan (y not decreasing from one call to the next; `at` starts at 0):
+  // the interval is walked on from the last one instead of searched, with the same result.
+  double operator()(double y, std::size_t& at) const { return value_in(y, at = walk(y, at)); }
+  double integral(double y, std::size_t& at) const { return integral_in(y, at = walk(y, at)); }
   // The equilibrium y0 with Δr(y0) = 0 nearest to y = 0 (bisection on a sign change).
   double equilibrium() const {
     double best = 0.0, best_distance = std::numeric_limits<double>::infinity();
@@ -86,11 +81,27 @@ class DeltaRFunction {
   }
 
  private:
+  // The interval [y_i, y_i+1] of y: the last i ≤ n − 2 with y_i ≤ y (0 below the table).
   std::size_t interval(double y) const {
     const auto it = std::upper_bound(y_.begin(), y_.end(), y);
     const std::ptrdiff_t i = std::distance(y_.begin(), it) - 1;
     return static_cast<std::size_t>(
         std::clamp<std::ptrdiff_t>(i, 0, static_cast<std::ptrdiff_t>(y_.size()) - 2));
+  }
+  // interval(y) walked on from the interval i of an earlier y ≤ this one (searched otherwise).
+  std::size_t walk(double y, std::size_t i) const {
+    if (i > y_.size() - 2 || (i > 0 && y < y_[i])) return interval(y);
+    while (i + 2 < y_.size() && !(y < y_[i + 1])) ++i;
+    return i;
+  }
+  double value_in(double y, std::size_t i) const {
+    const double t = (y - y_[i]) / (y_[i + 1] - y_[i]);
+    return dr_[i] + t * (dr_[i + 1] - dr_[i]);
+  }
+  double integral_in(double y, std::size_t i) const {
+    const double u = y - y_[i];
+    const double slope = (dr_[i + 1] - dr_[i]) / (y_[i + 1] - y_[i]);
+    return s_[i] + dr_[i] * u + 0.5 * slope * u * u;
   }
 
   std::vector<double> y_, dr_, s_;
@@ -107,6 +118,30 @@ struct ConicityPoint {
   double wavelength_factor = 0.0;  // L/√(e r0): the wavelength for e r0 = 1 m²
   bool extrapolated = false;       // the orbit leaves the Δr table
 };
+
+namespace detail {
+constexpr int kConicitySamples = 4000;  // the midpoint rules of equivalent_conicity()
+// The sines and cosines of their midpoints, the same for every amplitude: computed once, by the
+// loops' own expressions (the same values). Half period θ = −π/2 + (k + ½) π / n, first harmonic
+// θ = 2π (k + ½) / n.
+struct ConicityAngles {
+  std::vector<double> half_sin, half_cos, full_sin;
+};
+inline const ConicityAngles& conicity_angles() {
+  static const ConicityAngles angles = [] {
+    ConicityAngles a;
+    const int n = kConicitySamples;
+    for (int k = 0; k < n; ++k) {
+      const double half = -0.5 * std::numbers::pi + (k + 0.5) * std::numbers::pi / n;
+      a.half_sin.push_back(std::sin(half));
+      a.half_cos.push_back(std::cos(half));
+      a.full_sin.push_back(std::sin(2 * std::numbers::pi * (k + 0.5) / n));
+    }
+    return a;
+  }();
+  return angles;
+}
+}  // namespace detail
 
 // Turning points y− < y+ with y+ − y− = 2ŷ and S(y+) = S(y−) (energy conservation).
 inline std::pair<double, double> turning_points(const DeltaRFunction& dr, double amplitude) {
@@ -125,15 +160,20 @@ inline std::pair<double, double> turning_points(const DeltaRFunction& dr, double
 // integral with y = c + w sin θ, which removes the inverse square-root singularities at the
 // turning points (midpoint rule, `samples` points).
 inline double kinematic_wavelength_factor(const DeltaRFunction& dr, double y_minus, double y_plus,
-                                          int samples = 4000) {
+                                          int samples = detail::kConicitySamples) {
   const double c = 0.5 * (y_minus + y_plus), w = 0.5 * (y_plus - y_minus);
   const double top = dr.integral(y_plus);
+  const bool tabled = samples == detail::kConicitySamples;
+  const detail::ConicityAngles& angles = detail::conicity_angles();
   double half = 0.0;
+  std::size_t at = 0;  // y rises with θ: the table is walked
   for (int k = 0; k < samples; ++k) {
     const double theta = -0.5 * std::numbers::pi + (k + 0.5) * std::numbers::pi / samples;
-    const double y = c + w * std::sin(theta);
-    const double energy = top - dr.integral(y);
-    if (energy > 0) half += w * std::cos(theta) / std::sqrt(energy);
+    const auto i = static_cast<std::size_t>(k);
+    const double sin_theta = tabled ? angles.half_sin[i] : std::sin(theta);
+    const double y = c + w * sin_theta;
+    const double energy = top - dr.integral(y, at);
+    if (energy > 0) half += w * (tabled ? angles.half_cos[i] : std::cos(theta)) / std::sqrt(energy);
   }
   half *= std::numbers::pi / samples;
   return 2.0 * half;
@@ -153,17 +193,19 @@ inline ConicityPoint equivalent_conicity(const DeltaRFunction& dr, double amplit
       4 * std::numbers::pi * std::numbers::pi / (out.wavelength_factor * out.wavelength_factor);
   // Regression and harmonic linearisation about the equilibrium.
   const double y0 = dr.equilibrium();
-  const int n = 4000;
+  const int n = detail::kConicitySamples;
+  const std::vector<double>& sines = detail::conicity_angles().full_sin;  // of 2π (k + ½) / n
   double sy = 0, sd = 0, syy = 0, syd = 0, first_harmonic = 0;
+  std::size_t at = 0;  // the regression's y rises with k: the table is walked
   for (int k = 0; k < n; ++k) {
     const double y = y0 - amplitude + (k + 0.5) * 2 * amplitude / n;
-    const double d = dr(y);
+    const double d = dr(y, at);
     sy += y;
     sd += d;
     syy += y * y;
     syd += y * d;
-    const double theta = 2 * std::numbers::pi * (k + 0.5) / n;
-    first_harmonic += dr(y0 + amplitude * std::sin(theta)) * std::sin(theta);
+    const double sin_theta = sines[static_cast<std::size_t>(k)];
+    first_harmonic += dr(y0 + amplitude * sin_theta) * sin_theta;
   }
   const double slope = (n * syd - sy * sd) / (n * syy - sy * sy);
   out.regression = 0.5 * slope;
