@@ -377,15 +377,12 @@ void compute_poses(Result& res, const std::vector<std::pair<double, double>>& po
 // the smoothing check.
 void finish_conicity(Result& res, NominalStages& stages) {
   if (res.local) {
-    if (stages.local_conicity) {  // from the yaw-0 table, on its thread
-      res.conicity = std::move(*stages.local_conicity);
-      return;
-    }
-    // The conicity is a yaw-0 property: from a yaw-0 table when the table is yawed.
-    res.conicity = conicity_table(
-        rigid_delta_r(res.yaw.at_zero == 0.0 && res.yaw.per_metre == 0.0
-                          ? res.functions
-                          : ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep)));
+    // The conicity is a yaw-0 property: from the table's thread where the table is at yaw 0
+    // (start_local_stages()), else from a yaw-0 table of its own.
+    res.conicity = stages.local_conicity
+                       ? std::move(*stages.local_conicity)
+                       : conicity_table(rigid_delta_r(
+                             ContactFunctions(res.geometry).table(kTableHalfWidth, kTableStep)));
     return;
   }
   if (stages.en15302.valid()) {

@@ -121,24 +121,24 @@ struct ConicityPoint {
 
 namespace detail {
 constexpr int kConicitySamples = 4000;  // the midpoint rules of equivalent_conicity()
-// The sines and cosines of their midpoints, the same for every amplitude: computed once, by the
-// loops' own expressions (the same values). Half period θ = −π/2 + (k + ½) π / n, first harmonic
-// θ = 2π (k + ½) / n.
+// The sines and cosines of the n midpoints of those rules, the same for every amplitude, by the
+// loops' own expressions: half period θ = −π/2 + (k + ½) π / n, first harmonic θ = 2π (k + ½) / n.
 struct ConicityAngles {
   std::vector<double> half_sin, half_cos, full_sin;
 };
-inline const ConicityAngles& conicity_angles() {
-  static const ConicityAngles angles = [] {
-    ConicityAngles a;
-    const int n = kConicitySamples;
-    for (int k = 0; k < n; ++k) {
-      const double half = -0.5 * std::numbers::pi + (k + 0.5) * std::numbers::pi / n;
-      a.half_sin.push_back(std::sin(half));
-      a.half_cos.push_back(std::cos(half));
-      a.full_sin.push_back(std::sin(2 * std::numbers::pi * (k + 0.5) / n));
-    }
-    return a;
-  }();
+inline ConicityAngles conicity_angles(int n) {
+  ConicityAngles a;
+  for (int k = 0; k < n; ++k) {
+    const double half = -0.5 * std::numbers::pi + (k + 0.5) * std::numbers::pi / n;
+    a.half_sin.push_back(std::sin(half));
+    a.half_cos.push_back(std::cos(half));
+    a.full_sin.push_back(std::sin(2 * std::numbers::pi * (k + 0.5) / n));
+  }
+  return a;
+}
+// Those of kConicitySamples, computed once.
+inline const ConicityAngles& default_conicity_angles() {
+  static const ConicityAngles angles = conicity_angles(kConicitySamples);
   return angles;
 }
 }  // namespace detail
@@ -163,17 +163,15 @@ inline double kinematic_wavelength_factor(const DeltaRFunction& dr, double y_min
                                           int samples = detail::kConicitySamples) {
   const double c = 0.5 * (y_minus + y_plus), w = 0.5 * (y_plus - y_minus);
   const double top = dr.integral(y_plus);
-  const bool tabled = samples == detail::kConicitySamples;
-  const detail::ConicityAngles& angles = detail::conicity_angles();
+  const bool usual = samples == detail::kConicitySamples;
+  const detail::ConicityAngles other =
+      usual ? detail::ConicityAngles{} : detail::conicity_angles(samples);
+  const detail::ConicityAngles& angles = usual ? detail::default_conicity_angles() : other;
   double half = 0.0;
   std::size_t at = 0;  // y rises with θ: the table is walked
-  for (int k = 0; k < samples; ++k) {
-    const double theta = -0.5 * std::numbers::pi + (k + 0.5) * std::numbers::pi / samples;
-    const auto i = static_cast<std::size_t>(k);
-    const double sin_theta = tabled ? angles.half_sin[i] : std::sin(theta);
-    const double y = c + w * sin_theta;
-    const double energy = top - dr.integral(y, at);
-    if (energy > 0) half += w * (tabled ? angles.half_cos[i] : std::cos(theta)) / std::sqrt(energy);
+  for (std::size_t k = 0; k < angles.half_sin.size(); ++k) {
+    const double energy = top - dr.integral(c + w * angles.half_sin[k], at);
+    if (energy > 0) half += w * angles.half_cos[k] / std::sqrt(energy);
   }
   half *= std::numbers::pi / samples;
   return 2.0 * half;
@@ -194,7 +192,7 @@ inline ConicityPoint equivalent_conicity(const DeltaRFunction& dr, double amplit
   // Regression and harmonic linearisation about the equilibrium.
   const double y0 = dr.equilibrium();
   const int n = detail::kConicitySamples;
-  const std::vector<double>& sines = detail::conicity_angles().full_sin;  // of 2π (k + ½) / n
+  const std::vector<double>& sines = detail::default_conicity_angles().full_sin;  // 2π (k + ½)/n
   double sy = 0, sd = 0, syy = 0, syd = 0, first_harmonic = 0;
   std::size_t at = 0;  // the regression's y rises with k: the table is walked
   for (int k = 0; k < n; ++k) {

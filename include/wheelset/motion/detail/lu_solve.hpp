@@ -32,10 +32,7 @@ Eigen::Matrix<double, N, 1> lu_solve(const Eigen::PartialPivLU<Eigen::Matrix<dou
     for (int j = i + 1; j < N; ++j) x[i] -= m(i, j) * x[j];
     x[i] /= m(i, i);
   }
-  Eigen::Matrix<double, N, 1> out;
-#pragma GCC unroll 16
-  for (int i = 0; i < N; ++i) out[i] = x[i];
-  return out;
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(x);
 }
 }  // namespace detail
 
