@@ -57,6 +57,11 @@ void periods(benchmark::State& state, const ContactGeometry& g, bool jumps, doub
   state.counters["rhs"] = static_cast<double>(last.rhs_evaluations);
   state.counters["jumps"] = static_cast<double>(last.jumps.size());
   state.counters["scans"] = static_cast<double>(last.full_scans);
+  // The tracker's grid points evaluated, and skipped by their bowl certificate, per step.
+  state.counters["refreshes_per_step"] =
+      static_cast<double>(last.grid_refreshes) / static_cast<double>(last.steps);
+  state.counters["skips_per_step"] =
+      static_cast<double>(last.certified_skips) / static_cast<double>(last.steps);
   if (!time_stages) return;
   // Seconds per step of the last orbit (printed with an SI prefix: 2u is 2 µs): the contact
   // solves and rates of the right-hand sides, the root functions (a contact solve at each step's

@@ -102,6 +102,59 @@ TEST(ContactTracker, EveryStepConfigurationGivesTheSameEventGaps) {
   EXPECT_LE(bounded.full_scans(), reference.full_scans());
 }
 
+// The bowl certificates (tracker.hpp, 3b) skip grid points around the contact whose gap lies
+// below the tracking threshold. Against the reference configuration that evaluates the whole
+// grid at every update: the same followed minima (position, δ and gap, bit for bit) after every
+// update, on S1002/UIC60 through its two-point contact and on the paper's polynomials (a
+// shallow bowl: within 20 µm for several millimetres) along a lateral sweep with yaw and back,
+// in steps as between the integrator's steps and four and five times larger; and the
+// certificates skip points on both (they are exercised).
+TEST(ContactTracker, BowlCertificatesKeepTheFollowedMinimaOfEveryStep) {
+  struct Case {
+    ContactGeometry geometry;
+    double step, yaw_per_lateral, reach;
+  };
+  const std::vector<Case> cases = {{s1002_uic60(), 2.5e-6, 0.4, 4.5e-4},
+                                   {s1002_uic60(), 1e-5, 0.4, 4.5e-4},
+                                   {test_support::paper_polynomials(), 2e-5, 0.3, 4e-3},
+                                   {test_support::paper_polynomials(), 1e-4, 0.3, 4e-3}};
+  for (const Case& c : cases) {
+    const ContactSolver solver(c.geometry);
+    ContactTrackerOptions every;
+    every.every_step = true;
+    ContactTracker certified(c.geometry, GlobalCheckOptions{}),
+        reference(c.geometry, GlobalCheckOptions{}, every);
+    ContactState s = solver.solve_at_lateral(0.0, 0.0);
+    ASSERT_TRUE(s.ok());
+    certified.reset(s);
+    reference.reset(s);
+    int updates = 0;
+    // Out and back: the contact slides both ways through the bowl's points.
+    for (int k = 1; k <= 2 * static_cast<int>(c.reach / c.step); ++k) {
+      const int j = k <= c.reach / c.step ? k : 2 * static_cast<int>(c.reach / c.step) - k;
+      const double y = c.step * j;
+      const ContactState next = solver.solve_at_lateral(y, c.yaw_per_lateral * y, s);
+      if (!next.ok()) break;
+      s = next;
+      const auto a = certified.update(s), b = reference.update(s);
+      ++updates;
+      for (const Side side : kBothSides) {
+        EXPECT_EQ(a[index(side)], b[index(side)]) << "update " << updates;
+        ASSERT_EQ(certified.followed_count(side), reference.followed_count(side))
+            << "update " << updates << " side " << index(side);
+        for (int i = 0; i < certified.followed_count(side); ++i) {
+          EXPECT_EQ(certified.followed(side, i).chi, reference.followed(side, i).chi);
+          EXPECT_EQ(certified.followed(side, i).delta, reference.followed(side, i).delta);
+          EXPECT_EQ(certified.followed(side, i).gap, reference.followed(side, i).gap);
+        }
+      }
+    }
+    EXPECT_GT(updates, 40) << c.step;
+    EXPECT_GT(certified.certified_skips(), updates) << c.step;  // more than one a step
+    EXPECT_LT(certified.refreshes(), reference.refreshes()) << c.step;
+  }
+}
+
 TEST(ContactTracker, OverlapWithoutAMinimumIsReported) {
   // test_support::wheel_over_short_rail(): at the centred pose the gap is the closed form
   // G(χ) = 2.5 χ² − 12500 χ⁴ at δ = 0, negative for √2 · 10 mm < |χ| ≤ 20 mm (the rail's end),

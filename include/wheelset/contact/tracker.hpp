@@ -37,6 +37,27 @@
 //     travel left to a rail end): a block whose summary shows every point safe is not visited.
 //     On a measured profile's fine grid (900 points a side) a step then visits the few blocks
 //     around the contact and the followed minima, not the whole wheel.
+//  3b. The contact's own bowl: the grid points around the contact have gaps below the threshold
+//     (½ G*'' Δχ², within 20 µm for several millimetres on a shallow pair), so the bound of 3
+//     evaluates them at every step although they cannot hold a minimum while the gap descends
+//     monotonically through them toward the contact. A point is skipped instead while a
+//     certificate says that, evaluated now, it would be no candidate of select(): its gap is
+//     above one neighbour's (the difference D = G*_{k+1} − G*_k of a pair keeps its sign) and
+//     its G_χ keeps the sign that points to that neighbour. Each certificate is taken where the
+//     points are evaluated (the pair: both at the same step) and holds while its margin exceeds
+//     the bound of its change, kept with running totals like the keys of 3:
+//       |ΔD| ≤ h sup|∂_χΔG| + |δ_a − δ_b| sup|∂_δΔG|,  |ΔG_χ| ≤ pose part + |G_χδ| |Δδ_c|,
+//       |∂_χΔG| ≤ (1 + S) |Δ(R p_χ)| + C |Δu| |p_χ|,  |∂_δΔG| ≤ |a| ((ψc + 2ϑc + S(1 + δm + ψc))
+//       (|Δψ| + |Δϑ|) + C (ψc + ϑc) |Δu|),
+//     with ΔG the change of the gap at a fixed wheel point (χ, δ), h the grid step, S and C the
+//     largest |c_r'| and |c_r''| within the window of the pair's rail points, |Δu| the lateral
+//     bound of 2, ψc, ϑc caps on |ψ|, |ϑ| (raised, and every certificate dropped, when the pose
+//     exceeds them), δ_a, δ_b the circles' lowest points (within their drift of the contact's δ,
+//     bounded by ΔG_δ / G_δδ), and the parabola-vertex error of the grid values in the margin.
+//     The vertical motion, the largest term of 2, cancels in D. A refreshed point beside a
+//     skipped one reads the pair's certified order instead of the skipped point's old value; a
+//     skipped point whose pair with a refreshed neighbour has no certificate is evaluated too.
+//     The followed minima are then exactly those of the configuration without certificates.
 //  4. The local minima of the grid (away from the contact, GlobalCheckOptions::exclusion) whose
 //     gap is below the tracking threshold `track + 2 × (the bound of the next step)` are polished
 //     by Newton in (χ, δ) with the exact profile derivatives, and followed (only points evaluated
@@ -112,14 +133,26 @@ class ContactTracker {
   const ContactTrackerOptions& options() const { return options_; }
   ContactTrackerOptions& options() { return options_; }
   long full_scans() const { return full_scans_; }
+  // Grid points evaluated by update(), and grid points update() skipped by their bowl
+  // certificate (3b above), both sides since construction.
+  long refreshes() const { return sides_[0].refresh_count + sides_[1].refresh_count; }
+  long certified_skips() const { return sides_[0].skip_count + sides_[1].skip_count; }
+  // The minima of `side` followed since the last update, lowest first.
+  int followed_count(Side side) const { return sides_[index(side)].tracked_count; }
+  const TrackedMinimum& followed(Side side, int i) const {
+    return sides_[index(side)].tracked[static_cast<std::size_t>(i)].minimum;
+  }
 
   // A full scan of both sides at the state s (start, after a switch).
   void reset(const ContactState& s) {
     for (const Side side : kBothSides) {
       SideGrid& d = sides_[index(side)];
+      d.cap_yaw = std::max(kCapFloor, 2 * std::abs(s.yaw));
+      d.cap_roll = std::max(kCapFloor, 2 * std::abs(s.roll));
       full_scan(d, s);
       d.last = pose_of(s, side);
       d.step = {};
+      d.step_angle = 0.0;
       d.tracked_count = 0;
       growth_ = 1.0;
       select(d, s, side);
@@ -146,10 +179,17 @@ class ContactTracker {
         // safe is skipped (examine()).
         d.total_vertical += d.step.vertical;
         d.total_lateral += d.step.lateral;
+        d.step_angle = std::abs(p.yaw - d.last.yaw) + std::abs(p.roll - d.last.roll) +
+                       std::abs(p.delta - d.last.delta);
+        d.total_angle += d.step_angle;
+        if (std::abs(p.yaw) > d.cap_yaw || std::abs(p.roll) > d.cap_roll) raise_caps(d, p);
+        ++d.update_id;
         d.refreshed.clear();
         const Frame f(pose, p);
         for (std::size_t b = 0; b < d.blocks.size(); ++b)
           if (!block_safe(d, d.blocks[b])) examine(d, f, b);
+        complete(d, f);
+        certify(d, f.delta);
       }
       d.last = p;
       select(d, s, side);
@@ -355,7 +395,49 @@ class ContactTracker {
   };
   static constexpr std::size_t kBlock = 16;
   static constexpr double kRounding = 1e-12;  // [m] covers the rounding of the block summaries
+  // The bowl certificates (3b): the least margin left (m for a pair's D, 1 for G_χ), the
+  // largest angle travel Σ(|Δψ| + |Δϑ| + |Δδ_c|) over which one holds (it bounds the drift of the
+  // circles' lowest points), and the least caps on |ψ|, |ϑ|.
+  static constexpr double kCertMargin = 1e-12;
+  static constexpr double kCertAngle = 2e-3;  // [rad]
+  static constexpr double kCapFloor = 1e-3;   // [rad]
 
+  // The running totals of the bowl certificates at the end of the next step (its bound: the
+  // last step's times twice CVODE's growth, as in examine()).
+  struct Ahead {
+    double angle = 0.0, lateral = 0.0;
+  };
+  // A certificate holds while key − angle T_A − lateral T_L ≥ 0 (T: the running totals).
+  struct Certificate {
+    double key = -std::numeric_limits<double>::infinity(), angle = 0.0, lateral = 0.0;
+    bool holds(const Ahead& t) const { return key - angle * t.angle - lateral * t.lateral >= 0; }
+  };
+  // The conjunction of conditions c_i − a_i T_A − l_i T_L ≥ 0 as one certificate: at the totals
+  // (T_A0, T_L0) each holds with a margin r_i > 0, so all hold while
+  // 1 − max(a_i / r_i)(T_A − T_A0) − max(l_i / r_i)(T_L − T_L0) ≥ 0.
+  class Conjunction {
+   public:
+    Conjunction(double angle_total, double lateral_total)
+        : angle_total_(angle_total), lateral_total_(lateral_total) {}
+    void add(double c, double a, double l) {
+      const double r = c - a * angle_total_ - l * lateral_total_;
+      if (!(r > 0)) {
+        ok_ = false;
+        return;
+      }
+      angle_ = std::max(angle_, a / r);
+      lateral_ = std::max(lateral_, l / r);
+    }
+    void add(const Certificate& c) { add(c.key, c.angle, c.lateral); }
+    Certificate certificate() const {
+      if (!ok_) return {};
+      return {1 + angle_ * angle_total_ + lateral_ * lateral_total_, angle_, lateral_};
+    }
+
+   private:
+    double angle_total_, lateral_total_, angle_ = 0.0, lateral_ = 0.0;
+    bool ok_ = true;
+  };
   struct Followed {
     TrackedMinimum minimum;  // polished at `at`
     Pose at;
@@ -369,7 +451,24 @@ class ContactTracker {
     std::vector<double> at_lateral;                // T_l when each was evaluated
     std::vector<double> key, off_key;              // examine()'s (refresh())
     std::vector<double> off_rail;  // how far beyond the rail's ends its rail point was (0: on)
-    Bound step;                    // the bound of the last step
+    // The bowl certificates (3b). Per point: C around its rail point, whether its grid value is
+    // a parabola vertex that a certificate may use, the update that evaluated it and the one
+    // that skipped it by its certificate, and its G_χ certificate (key, coefficients of the angle
+    // and lateral totals, the angle total at its evaluation).
+    std::vector<double> rail_curvature;
+    std::vector<unsigned char> certifiable;
+    std::vector<long> stamp, skip_stamp;
+    std::vector<Certificate> point;  // skipped while it holds
+    // Per pair (k, k + 1): the largest |c_w'| and |a| between them (build_side()), the order of
+    // their gaps (+1: k + 1 is higher, −1: lower, 0: no certificate), its key, coefficients and
+    // the totals when it was taken.
+    std::vector<double> pair_wheel_slope, pair_a;
+    std::vector<double> pair_sign;
+    std::vector<Certificate> pair;
+    long update_id = 0, refresh_count = 0, skip_count = 0;
+    double total_angle = 0.0, step_angle = 0.0;  // Σ(|Δψ| + |Δϑ| + |Δδ_c|), the last step's
+    double cap_yaw = kCapFloor, cap_roll = kCapFloor;
+    Bound step;  // the bound of the last step
     // The bound summed over all steps since the last full scan (the bound since point k was
     // evaluated is total − at[k]).
     double total_vertical = 0.0, total_lateral = 0.0;
@@ -441,6 +540,30 @@ class ContactTracker {
     d.blocks.assign((d.chi.size() + kBlock - 1) / kBlock, Block{});
     d.refreshed.reserve(d.chi.size());
     d.off_rail.assign(d.chi.size(), 0.0);
+    const std::size_t np = d.chi.size();
+    d.rail_curvature.assign(np, 0.0);
+    d.certifiable.assign(np, 0);
+    d.stamp.assign(np, -1);
+    d.skip_stamp.assign(np, -1);
+    d.point.assign(np, Certificate{});
+    d.pair_sign.assign(np, 0.0);
+    d.pair.assign(np, Certificate{});
+    // The largest |c_w'| between neighbours: nine samples and half a sample spacing of the
+    // largest |c_w''| among them (doubled); |a| = |−r + c_w| changes by at most |c_w'| h.
+    d.pair_wheel_slope.assign(np, 0.0);
+    d.pair_a.assign(np, 0.0);
+    for (std::size_t i = 0; i + 1 < np; ++i) {
+      double c1 = 0.0, c2 = 0.0;
+      for (int j = 0; j <= 8; ++j) {
+        double e[3];
+        w.derivatives(d.chi[i] + (d.chi[i + 1] - d.chi[i]) * j / 8.0, 2, e);
+        c1 = std::max(c1, std::abs(e[1]));
+        c2 = std::max(c2, std::abs(e[2]));
+      }
+      d.pair_wheel_slope[i] = c1 + (d.chi[i + 1] - d.chi[i]) / 8.0 * c2;
+      d.pair_a[i] = std::max(std::abs(d.a[i]), std::abs(d.a[i + 1])) +
+                    (d.chi[i + 1] - d.chi[i]) * d.pair_wheel_slope[i];
+    }
     // The rail: Hermite table (value, slope) and the largest slope per block of `window`.
     const LocalProfile& rl = g_.rail[k];
     Table& t = tables_[k];
@@ -463,13 +586,34 @@ class ContactTracker {
       t.block_slope.push_back(1.05 * s + 1e-3);  // the Hermite slope between samples, margin
     }
     t.per_block = per_block;
+    // |c_r''| of the Hermite interpolant is linear on each table interval: its largest at the
+    // ends of the intervals that touch a block (beyond the rail's ends the continued tangent has
+    // none).
+    const auto end_curvatures = [&](int i) {  // |e2| at both ends of interval i
+      const double v0 = t.value[static_cast<std::size_t>(i)],
+                   v1 = t.value[static_cast<std::size_t>(i + 1)],
+                   m0 = t.slope[static_cast<std::size_t>(i)],
+                   m1 = t.slope[static_cast<std::size_t>(i + 1)];
+      return std::max(std::abs(-6 * (v0 - v1) - 4 * m0 - 2 * m1),
+                      std::abs(6 * (v0 - v1) + 2 * m0 + 4 * m1)) /
+             (t.step * t.step);
+    };
+    for (int i = 0; i <= m; i += per_block) {
+      double c = 0.0;
+      for (int j = std::max(0, i - 1); j <= std::min(m - 1, i + per_block); ++j)
+        c = std::max(c, end_curvatures(j));
+      t.block_curvature.push_back(c * (1 + 1e-9) + 1e-9);
+    }
     // The maxima over three neighbouring blocks b − 1, b, b + 1 for b = −1 … nb (max_slope()).
     const long nb = static_cast<long>(t.block_slope.size());
     for (long b = -1; b <= nb; ++b) {
-      double s = 0.0;
-      for (long j = std::max(0L, b - 1); j <= std::min(nb - 1, b + 1); ++j)
+      double s = 0.0, c = 0.0;
+      for (long j = std::max(0L, b - 1); j <= std::min(nb - 1, b + 1); ++j) {
         s = std::max(s, t.block_slope[static_cast<std::size_t>(j)]);
+        c = std::max(c, t.block_curvature[static_cast<std::size_t>(j)]);
+      }
       t.window_slope.push_back(s);
+      t.window_curvature.push_back(c);
     }
   }
 
@@ -477,6 +621,7 @@ class ContactTracker {
     double lower = 0.0, upper = 0.0, step = 1.0;
     std::vector<double> value, slope, block_slope;
     std::vector<double> window_slope;  // [b + 1]: the largest block_slope of blocks b − 1 … b + 1
+    std::vector<double> block_curvature, window_curvature;  // the same for |c_r''|
     int per_block = 1;
     // c_r, c_r', c_r'' of the cubic Hermite interpolant at u; beyond the ends, the end tangent.
     void evaluate(double u, double* e) const {
@@ -500,9 +645,20 @@ class ContactTracker {
     }
     // The largest |c_r'| within ±window of u (a block maximum, three blocks; 0 beyond them).
     double max_slope(double u) const {
+      const long b = window(u);
+      return b < 0 ? 0.0 : window_slope[static_cast<std::size_t>(b)];
+    }
+    // The largest |c_r''| within ±window of u (0 beyond the blocks, where the tangent is
+    // continued).
+    double max_curvature(double u) const {
+      const long b = window(u);
+      return b < 0 ? 0.0 : window_curvature[static_cast<std::size_t>(b)];
+    }
+    // The index into window_*: b + 1 for the block b of u, −1 beyond the blocks around the rail.
+    long window(double u) const {
       const long b = static_cast<long>((u - lower) / step) / per_block;
       const long nb = static_cast<long>(block_slope.size());
-      return b < -1 || b > nb ? 0.0 : window_slope[static_cast<std::size_t>(b + 1)];
+      return b < -1 || b > nb ? -1 : b + 1;
     }
   };
 
@@ -534,6 +690,8 @@ class ContactTracker {
       d.d_chi[k] = zc - sg * e[1] * yc;
     }
     double u_star = u;  // the rail point below the circle's lowest point
+    // A certificate (3b) bounds the vertex's error with G_δδ ≥ |a| / 2 (the circle's curvature).
+    d.certifiable[k] = gdd >= 0.5 * std::abs(a) && std::abs(gd) < 0.1 * gdd;
     if (gdd > 0) {
       const double step = std::clamp(-gd / gdd, -0.1, 0.1);
       gap += 0.5 * gd * step;
@@ -544,7 +702,10 @@ class ContactTracker {
     // the contact's δ: the S1002 flange face at 1:20 against the gauge-side end of the placed
     // 60E1, where its R13 arc reaches TrackSetup::max_rail_slope).
     d.off_rail[k] = std::max({0.0, t.lower - u_star, u_star - t.upper});
-    if (d.off_rail[k] > 0) return std::numeric_limits<double>::infinity();
+    if (d.off_rail[k] > 0) {
+      d.certifiable[k] = 0;
+      return std::numeric_limits<double>::infinity();
+    }
     return gap;
   }
 
@@ -557,7 +718,11 @@ class ContactTracker {
     const Table& t = tables_[index(d.side)];
     d.value[k] = grid_gap(d, f, k);
     const double qy = f.sp * d.a[k] * f.sd + f.cp * d.py[k], qz = d.a[k] * f.cd;
-    d.slope[k] = t.max_slope(sg * (f.ct * qy - f.st * qz + f.y) - g_.d);
+    const long window = t.window(sg * (f.ct * qy - f.st * qz + f.y) - g_.d);
+    d.slope[k] = window < 0 ? 0.0 : t.window_slope[static_cast<std::size_t>(window)];
+    d.rail_curvature[k] = window < 0 ? 0.0 : t.window_curvature[static_cast<std::size_t>(window)];
+    d.stamp[k] = d.update_id;
+    ++d.refresh_count;
     d.at_lateral[k] = d.total_lateral;
     d.key[k] = d.value[k] + d.total_vertical + d.slope[k] * d.total_lateral;
     d.off_key[k] = d.off_rail[k] > 0 ? d.total_lateral + d.off_rail[k]
@@ -567,12 +732,14 @@ class ContactTracker {
 
   void full_scan(SideGrid& d, const ContactState& s) {
     ++full_scans_;
+    ++d.update_id;
     const Frame f(pose_of(s, d.side));
     d.refreshed.clear();
     for (std::size_t b = 0; b < d.blocks.size(); ++b) {
       for (std::size_t k = b * kBlock; k < block_end(d, b); ++k) refresh(d, f, k);
       summarise(d, b);
     }
+    if (!options_.every_step) certify(d, f.delta);
   }
 
   // One past the last grid point of block b.
@@ -598,15 +765,139 @@ class ContactTracker {
   // W. A point whose rail point was off the rail has no gap to bound: it is evaluated again as
   // soon as its rail point can have reached the rail's end (its gap there can be anything: the
   // flange face meets the rail's flank at its edge).
+  // A point whose gap the bound no longer keeps above the threshold is skipped while its bowl
+  // certificate (3b) holds.
   void examine(SideGrid& d, const Frame& f, std::size_t b) {
     const double lateral_ahead = d.total_lateral + 2 * growth_ * d.step.lateral;
     const double vertical_ahead = options_.track + d.total_vertical + 2 * growth_ * d.step.vertical;
     const double window_start = d.total_lateral - options_.window;
-    for (std::size_t k = b * kBlock; k < block_end(d, b); ++k)
-      if (d.at_lateral[k] < window_start || d.off_key[k] <= lateral_ahead ||
-          d.key[k] - d.slope[k] * lateral_ahead < vertical_ahead)
+    const Ahead ahead = ahead_of(d);
+    for (std::size_t k = b * kBlock; k < block_end(d, b); ++k) {
+      if (d.at_lateral[k] < window_start || d.off_key[k] <= lateral_ahead) {
         refresh(d, f, k);
+      } else if (d.key[k] - d.slope[k] * lateral_ahead < vertical_ahead) {
+        if (d.point[k].holds(ahead)) {
+          d.skip_stamp[k] = d.update_id;
+          ++d.skip_count;
+        } else {
+          refresh(d, f, k);
+        }
+      }
+    }
     summarise(d, b);
+  }
+
+  Ahead ahead_of(const SideGrid& d) const {
+    return {d.total_angle + 2 * growth_ * d.step_angle,
+            d.total_lateral + 2 * growth_ * d.step.lateral};
+  }
+  // The order of the pair (k, k + 1) is certified through the next step.
+  bool pair_holds(const SideGrid& d, std::size_t k, const Ahead& t) const {
+    return d.pair_sign[k] != 0 && d.pair[k].holds(t);
+  }
+  bool skipped(const SideGrid& d, std::size_t k) const {
+    return d.skip_stamp[k] == d.update_id && d.stamp[k] != d.update_id;
+  }
+
+  // After examine(): a point skipped by its certificate beside a refreshed one whose pair with it
+  // has no certificate is evaluated too (select() compares the two). Its other pair is the one
+  // its certificate rests on, so this does not spread.
+  void complete(SideGrid& d, const Frame& f) {
+    const Ahead t = ahead_of(d);
+    const std::size_t n = d.chi.size(), evaluated = d.refreshed.size();
+    for (std::size_t i = 0; i < d.refreshed.size(); ++i) {
+      const std::size_t j = d.refreshed[i];
+      if (j > 0 && skipped(d, j - 1) && !pair_holds(d, j - 1, t)) refresh(d, f, j - 1);
+      if (j + 1 < n && skipped(d, j + 1) && !pair_holds(d, j, t)) refresh(d, f, j + 1);
+    }
+    if (d.refreshed.size() == evaluated) return;
+    std::sort(d.refreshed.begin(), d.refreshed.end());
+    for (std::size_t i = evaluated; i < d.refreshed.size(); ++i)
+      summarise(d, d.refreshed[i] / kBlock);
+  }
+
+  // The caps on |ψ| and |ϑ| that the certificates' coefficients assume: raised to twice the
+  // pose's, and every certificate dropped.
+  static void raise_caps(SideGrid& d, const Pose& p) {
+    d.cap_yaw = std::max(d.cap_yaw, 2 * std::abs(p.yaw));
+    d.cap_roll = std::max(d.cap_roll, 2 * std::abs(p.roll));
+    std::fill(d.point.begin(), d.point.end(), Certificate{});
+    std::fill(d.pair_sign.begin(), d.pair_sign.end(), 0.0);
+  }
+
+  // The certificates of the pairs evaluated together at this update and of the points evaluated
+  // (3b), at the contact's δ `delta_c`. A point's rests on the pair toward which its G_χ points.
+  void certify(SideGrid& d, double delta_c) const {
+    const std::size_t n = d.chi.size();
+    const double psi = d.cap_yaw, theta = d.cap_roll, dm = 10 * psi + 0.01;
+    const double ta = d.total_angle, tl = d.total_lateral, window = options_.window;
+    // The drift of a circle's lowest point over a certificate: ΔG_δ / G_δδ with G_δδ ≥ |a| / 2
+    // and the bound of |∂_δΔG| over kCertAngle and the window, plus the contact's own δ.
+    const auto drift = [&](double slope, double curvature) {
+      return 2 * ((psi + 2 * theta + slope * (1 + dm + psi)) * kCertAngle +
+                  curvature * (psi + theta) * window) +
+             kCertAngle;
+    };
+    // Only a point that the bound may soon no longer keep above the threshold needs one.
+    const auto needed = [&](std::size_t k) {
+      return d.value[k] < 2 * (options_.track + 2 * growth_ * d.step.at(d.slope[k]));
+    };
+    for (const std::size_t k : d.refreshed) {
+      const std::size_t j = k + 1;
+      // A pair with one point evaluated keeps its certificate (it bounds the true gaps).
+      if (j >= n || d.stamp[j] != d.update_id) continue;
+      d.pair_sign[k] = 0.0;
+      if (!d.certifiable[k] || !d.certifiable[j] || !(needed(k) || needed(j))) continue;
+      const double S = std::max(d.slope[k], d.slope[j]),
+                   C = std::max(d.rail_curvature[k], d.rail_curvature[j]);
+      const double c1 = d.pair_wheel_slope[k], p_chi = 1 + c1, a = d.pair_a[k],
+                   h = d.chi[j] - d.chi[k];
+      // The lowest points' distances from the contact's δ over the certificate.
+      const double sk = std::abs(d.delta_star[k] - delta_c) + drift(S, C),
+                   sj = std::abs(d.delta_star[j] - delta_c) + drift(S, C);
+      // Their rail points lie within |a| (ψc + ϑc) |s| of the contact δ's: half the window for
+      // that, half for the travel.
+      if (a * (psi + theta) * (sk + sj) > 0.5 * window) continue;
+      // The parabola vertex against the circle's minimum: |G_δδδ| |s|³ / 6, doubled.
+      const double m3 = 2 * a * (2 * dm + theta + S * (psi + theta)) +
+                        6 * C * a * a * (psi + theta) * (psi + theta);
+      const double vertex_error = m3 * (sk * sk * sk + sj * sj * sj) / 3;
+      const double diff = d.value[j] - d.value[k];
+      const double margin = std::abs(diff) - 2 * vertex_error - kCertMargin;
+      Conjunction all(ta, tl);
+      all.add(margin +
+                  (h * (1 + S) * (c1 * dm + psi + p_chi) +
+                   (sk + sj) * a * (psi + 2 * theta + S * (1 + dm + psi))) *
+                      ta +
+                  (h * C * p_chi + (sk + sj) * a * C * (psi + theta)) * tl,
+              h * (1 + S) * (c1 * dm + psi + p_chi) +
+                  (sk + sj) * a * (psi + 2 * theta + S * (1 + dm + psi)),
+              h * C * p_chi + (sk + sj) * a * C * (psi + theta));
+      all.add(ta + kCertAngle, 1.0, 0.0);
+      all.add(tl + 0.5 * window, 0.0, 1.0);
+      d.pair[k] = all.certificate();
+      if (d.pair[k].holds({ta, tl})) d.pair_sign[k] = diff > 0 ? 1.0 : -1.0;
+    }
+    for (const std::size_t k : d.refreshed) {
+      d.point[k] = {};
+      if (!d.certifiable[k] || !(d.d_chi[k] != 0) || k == 0 || k + 1 >= n || !needed(k)) continue;
+      // The pair toward which G_χ points, in that order.
+      const std::size_t p = d.d_chi[k] > 0 ? k - 1 : k;
+      if (d.pair_sign[p] != (d.d_chi[k] > 0 ? 1.0 : -1.0)) continue;
+      // |ΔG_χ| at the grid point and the contact's δ: (1 + S)|Δ(R p_χ)| + C |Δu| |p_χ| for the
+      // pose, |G_χδ| ≤ (1 + S)|c_w'| + C |p_χ| |a| (ψc + ϑc) for the contact's δ.
+      const double S = d.slope[k], C = d.rail_curvature[k], c1 = std::abs(d.wheel_slope[k]),
+                   p_chi = 1 + c1, a = std::abs(d.a[k]);
+      const double angle =
+          (1 + S) * (c1 * dm + psi + p_chi) + (1 + S) * c1 + C * p_chi * a * (psi + theta);
+      const double lateral = C * p_chi;
+      Conjunction all(ta, tl);
+      all.add(std::abs(d.d_chi[k]) - kCertMargin + angle * ta + lateral * tl, angle, lateral);
+      all.add(ta + kCertAngle, 1.0, 0.0);
+      all.add(tl + window, 0.0, 1.0);
+      all.add(d.pair[p]);
+      d.point[k] = all.certificate();
+    }
   }
 
   // The summary of block b at the running totals, from its points as they are now.
@@ -637,7 +928,15 @@ class ContactTracker {
     const double inf = std::numeric_limits<double>::infinity();
     const double h = n > 1 ? d.chi[1] - d.chi[0] : global_.scan_step;  // grid step
     // A point not evaluated at this step is above the threshold by its bound (update() checks
-    // it), so it is no candidate, and as a neighbour its true value is above any candidate's.
+    // it), so it is no candidate, and as a neighbour its true value is above any candidate's;
+    // or it was skipped by its bowl certificate (3b): no candidate, and as a neighbour of an
+    // evaluated point the order of the two is certified (complete()).
+    const double high = std::numeric_limits<double>::max();
+    const auto neighbour = [&](std::size_t k, std::size_t j) {  // the value of j beside k
+      if (!skipped(d, j)) return d.value[j];
+      const bool higher = j > k ? d.pair_sign[k] > 0 : d.pair_sign[j] < 0;
+      return higher ? high : -high;
+    };
     d.lowest_value = inf;
     for (const std::size_t k : d.refreshed) {
       const double v = d.value[k];
@@ -646,7 +945,8 @@ class ContactTracker {
         d.lowest_point = k;
       }
       if (!(v < options_.track + 2 * growth_ * d.step.at(d.slope[k]))) continue;
-      const double before = k > 0 ? d.value[k - 1] : inf, after = k + 1 < n ? d.value[k + 1] : inf;
+      const double before = k > 0 ? neighbour(k, k - 1) : inf,
+                   after = k + 1 < n ? neighbour(k, k + 1) : inf;
       // A local minimum of the grid values, or one between grid points that the values do not
       // show: G_χ rises through zero before the next point, or the gap falls toward a neighbour
       // that is off the rail (a shallow valley at the rail's edge).

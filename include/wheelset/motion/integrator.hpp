@@ -208,6 +208,9 @@ struct Orbit {
   std::vector<OrbitJump> jumps;
   long steps = 0, rhs_evaluations = 0, rhs_failures = 0;
   long full_scans = 0;  // whole-grid scans of the competing-contact tracker
+  // The tracker's grid points evaluated after the steps, and those skipped by their bowl
+  // certificate (ContactTracker, contact/tracker.hpp), both sides.
+  long grid_refreshes = 0, certified_skips = 0;
   // Two-point contacts the events did not see during a step (a competing minimum born and
   // crossed inside it) but the tracker found after it, located inside the step on CVODE's
   // interpolant and switched there: as exact as an event (see track()).
@@ -980,6 +983,8 @@ class KinematicIntegrator {
     }
     record(0.0, u, start, out);
     scan_base_ = tracker_.full_scans();
+    refresh_base_ = tracker_.refreshes();
+    skip_base_ = tracker_.certified_skips();
     tracker_.options().every_step = options_.tracker.every_step;
     if (options_.detect_jumps) tracker_.reset(start);
     return true;
@@ -1409,6 +1414,8 @@ class KinematicIntegrator {
   void finish(Orbit& out, double t, const double* u, int periods, bool ok) {
     count_work(out);
     out.full_scans = tracker_.full_scans() - scan_base_;
+    out.grid_refreshes = tracker_.refreshes() - refresh_base_;
+    out.certified_skips = tracker_.certified_skips() - skip_base_;
     out.rhs_failures = rhs_failures_;
     out.ok = ok;
     if (!ok) return;
@@ -1482,8 +1489,9 @@ class KinematicIntegrator {
   detail::CvodeWorkspace cvode_;          // owns every CVODE resource
   ContactState current_;                  // warm start of every contact solve (the current branch)
   long rhs_failures_ = 0;
-  long scan_base_ = 0;  // tracker_.full_scans() at the start of the orbit
-  OrbitStages stages_;  // this orbit's, with options_.time_stages
+  long scan_base_ = 0;                     // tracker_.full_scans() at the start of the orbit
+  long refresh_base_ = 0, skip_base_ = 0;  // refreshes(), certified_skips() then
+  OrbitStages stages_;                     // this orbit's, with options_.time_stages
   Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> chord_;  // solve_state()'s LU
   bool chord_valid_ = false;
   ContactState root_state_;  // the last contact solved by the root function, at (ψ, q) =
