@@ -443,7 +443,7 @@ void add_result_warnings(Result& res) {
           "the orbit at {} {} folds {} time(s) on the left and {} on the right: on a symmetric "
           "pair a contact branch that barely ends decides this by rounding, so its period and "
           "wavelength are ill-conditioned (--half-periods gives the other answer; they differ "
-          "by about 1e-7 on the bundled MiniProf sample)",
+          "by up to about 1e-6 relative on a measured MiniProf pair)",
           b.kind == AmplitudeKind::kLateral ? "lateral amplitude" : "yaw amplitude",
           b.kind == AmplitudeKind::kLateral ? fmt::format("{:g} mm", b.amplitude * 1e3)
                                             : fmt::format("{:g} rad", b.amplitude),

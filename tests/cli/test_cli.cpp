@@ -149,31 +149,53 @@ TEST(Cli, HalfPeriodsGiveTheOrbitsOfTheWholePeriods) {
 }
 
 // A fold is not reversible: an orbit whose first half holds one runs its whole period with
-// --half-periods too (the same numbers as without it). The MiniProf pair at 1:40 folds at
-// |y| = 1.926 mm (the jump lists of the default run say so): on both sides at 2 mm, in the first
-// half. At 3 and 5 mm the whole period has one fold only, on the right side in the second half:
-// the branch is at the verge of folding there, and which turning of the orbit folds is decided
-// by the integration's own asymmetry (1e-10). The half period, free of it, then differs from
-// the whole one by that ill-conditioning: measured 1.3e-7 and 4e-8 relative in L.
+// --half-periods too (the same numbers as without it). The MiniProf pair at 1:40 has two folds
+// of its contact branch at the verge, at |y| ≈ 1.9252 and 1.9258 mm: the gap curvature G*'' of
+// the branch dips to zero there within ~1e-4 /m (against ~5 /m elsewhere), so whether a turning
+// of the orbit folds, and on which side, is decided by rounding (a change of the chord's LU
+// solve at the last bit moves the folds between the halves and the sides, and the whole
+// period's L by up to 4.4e-7 at 3 mm where neither folds). The test asserts what holds whatever
+// rounding decides: every orbit closes (at 1.95 and 2.6 mm the branch used to end within
+// CVODE's last step after a fold event that found no minimum to move to, and CVODE stopped);
+// a first-half fold runs the whole period; elsewhere the half period agrees with the whole one
+// to that ill-conditioning (measured: up to 1.1e-6 where the whole period folds in its second
+// half, 5.2e-7 where it passes the verges); and the warning of a one-sided fold count is given
+// exactly where the jump lists show one.
 TEST(Cli, HalfPeriodsRunTheWholePeriodThroughAFold) {
   const std::string dir = std::string(WHEELSET_SHARED_DIR) + "/refdata/profiles";
   const std::string args = "--profile " + dir + "/avg_wheel.whl --rail " + dir +
-                           "/avg_HR.BAN --uncertainty 0 --format json --amplitudes 2,3,4,5";
+                           "/avg_HR.BAN --uncertainty 0 --format json --amplitudes "
+                           "1.95,2,2.1,2.6,3,4,5";
   const CliRun full = run_cli(args), half = run_cli(args + " --half-periods");
   ASSERT_EQ(full.exit_code, 0) << full.err;
   ASSERT_EQ(half.exit_code, 0) << half.err;
   const nlohmann::json f = nlohmann::json::parse(full.out), h = nlohmann::json::parse(half.out);
+  // The "barely ends" warnings of a run, by amplitude (the warning names it: "amplitude 3 mm").
+  const auto one_sided_warning = [](const nlohmann::json& run, const nlohmann::json& orbit) {
+    std::ostringstream name;
+    name << "amplitude " << orbit["lateral_amplitude_mm"].get<double>() << " mm folds";
+    for (const auto& w : run["warnings"]) {
+      const std::string text = w.get<std::string>();
+      if (text.find("barely ends") != std::string::npos &&
+          text.find(name.str()) != std::string::npos)
+        return true;
+    }
+    return false;
+  };
   int whole = 0, halved = 0;
   for (std::size_t i = 0; i < f["backbone"].size(); ++i) {
     const auto &a = h["backbone"][i], &b = f["backbone"][i];
     SCOPED_TRACE(b["lateral_amplitude_mm"].dump());
     ASSERT_TRUE(a["ok"] && b["ok"]) << a["message"] << b["message"];
-    bool fold_in_first_half = false, fold = false;
+    EXPECT_EQ(b["missed_jumps"].get<int>(), 0);
+    EXPECT_LT(b["closure_error"].get<double>(), 1e-8);
+    bool fold_in_first_half = false;
+    int folds[2] = {0, 0};
     for (const auto& j : b["jumps"]) {
-      fold = fold || j["fold"].get<bool>();
-      fold_in_first_half =
-          fold_in_first_half || (j["fold"].get<bool>() &&
-                                 j["time_rad"].get<double>() < 0.5 * b["period_rad"].get<double>());
+      if (!j["fold"].get<bool>()) continue;
+      ++folds[j["side"].get<std::string>() == "left" ? 0 : 1];
+      fold_in_first_half = fold_in_first_half ||
+                           j["time_rad"].get<double>() < 0.5 * b["period_rad"].get<double>();
     }
     EXPECT_EQ(a["by_reversibility"].get<bool>(), !fold_in_first_half);
     const double relative =
@@ -184,20 +206,16 @@ TEST(Cli, HalfPeriodsRunTheWholePeriodThroughAFold) {
       EXPECT_EQ(a["closure_error"], b["closure_error"]);
     } else {
       ++halved;
-      EXPECT_LT(relative, fold ? 3e-7 : 3e-8);            // rtol 1e-10; a fold at the verge: above
+      EXPECT_LT(relative, 3e-6);                          // the verges' ill-conditioning
       EXPECT_LT(a["closure_error"].get<double>(), 1e-8);  // the mirror check
     }
+    // The whole period warns where its folds are one-sided; the half period where it ran the
+    // whole period and that says so.
+    EXPECT_EQ(one_sided_warning(f, b), folds[0] != folds[1]);
+    EXPECT_EQ(one_sided_warning(h, a), fold_in_first_half && folds[0] != folds[1]);
   }
   EXPECT_GE(whole, 1);  // the fallback was exercised
   EXPECT_GE(halved, 2);
-  // The whole periods that fold on one side only say so (3 and 5 mm); the half periods do not
-  // see it.
-  int one_sided = 0;
-  for (const auto& w : f["warnings"])
-    one_sided += w.get<std::string>().find("barely ends") != std::string::npos;
-  EXPECT_EQ(one_sided, 2) << f["warnings"];
-  for (const auto& w : h["warnings"])
-    EXPECT_EQ(w.get<std::string>().find("barely ends"), std::string::npos) << w;
 }
 
 TEST(Cli, VersionAndHelp) {

@@ -297,14 +297,15 @@ TEST(Integrator, TimedStagesLeaveTheOrbitUnchanged) {
 }
 
 TEST(Integrator, UnrolledLuSolveEqualsEigens) {
-  // detail::lu_solve (the chord iteration's solve) against PartialPivLU::solve on random 10 × 10
-  // systems that need pivoting, and on a contact Jacobian.
+  // detail::LuFactors::solve (the chord iteration's solve) against PartialPivLU::solve on random
+  // 10 × 10 systems that need pivoting, and on a contact Jacobian.
   std::srand(7);
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::Matrix<double, 10, 10> a = Eigen::Matrix<double, 10, 10>::Random();
     const Vector10<double> b = Vector10<double>::Random();
-    const Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> lu(a);
-    const Vector10<double> x = detail::lu_solve(lu, b), reference = lu.solve(b);
+    detail::LuFactors<10> lu;
+    lu.compute(a);
+    const Vector10<double> x = lu.solve(b), reference = lu.lu().solve(b);
     EXPECT_LT((x - reference).cwiseAbs().maxCoeff(), 1e-12 * reference.cwiseAbs().maxCoeff());
     EXPECT_LT((a * x - b).cwiseAbs().maxCoeff(), 1e-11);
   }
@@ -314,9 +315,10 @@ TEST(Integrator, UnrolledLuSolveEqualsEigens) {
   Vector10<double> F;
   Eigen::Matrix<double, 10, 10> J;
   solver.evaluate(s, true, F, J);
-  const Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> lu(J);
+  detail::LuFactors<10> lu;
+  lu.compute(J);
   const Vector10<double> b = Vector10<double>::Random();
-  const Vector10<double> x = detail::lu_solve(lu, b), reference = lu.solve(b);
+  const Vector10<double> x = lu.solve(b), reference = lu.lu().solve(b);
   EXPECT_LT((x - reference).cwiseAbs().maxCoeff(), 1e-12 * reference.cwiseAbs().maxCoeff());
 }
 

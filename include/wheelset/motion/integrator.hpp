@@ -609,7 +609,7 @@ class KinematicIntegrator {
         // the tolerance (Newton's last quadratic step lands near rounding), and the rates need
         // the contact far more accurately than 1e-12 at rtol 1e-10 of small amplitudes.
         if (chord_valid_) {
-          const Vector10<double> step = detail::lu_solve(chord_, F);
+          const Vector10<double> step = chord_.solve(F);
           if (step.allFinite()) apply(step);
         }
         // The gap curvature (a minimum, not a maximum) at the state before that last step: it
@@ -625,7 +625,7 @@ class KinematicIntegrator {
         chord_valid_ = true;
       }
       previous = s.residual;
-      const Vector10<double> step = detail::lu_solve(chord_, F);
+      const Vector10<double> step = chord_.solve(F);
       if (!step.allFinite()) return full();
       apply(step);
     }
@@ -830,15 +830,43 @@ class KinematicIntegrator {
   static constexpr double kFarJump = 3e-3;
 
   // At a fold of `side` (the contact's minimum merges with a maximum and vanishes) with no
-  // distinct target further away: the gap falls away from the fold point on one side of it.
-  // Polished from 20 µm on either side (polish() goes downhill where the gap is not convex),
-  // the lower of the distinct minima found is where the contact goes.
+  // distinct target further away: past the fold the gap falls from the contact over the
+  // vanishing maximum into the valley the contact goes to. Walked along the circle-minimum gap
+  // G*(χ) = min_δ G (a Newton step in δ per point) in kFoldWalk steps up to kBranchJump on
+  // either side: up to the first maximum (the hump) and down to the bottom beyond it, which is
+  // polished. The side whose hump is nearer is the fold's (its maximum is the one merging with
+  // the contact). (polish() alone, from beside the contact, takes its 0.5 mm trust steps where
+  // the gap is not convex and can end on a slope: on the MiniProf pair at 1:40, 2 mm, 0.52 mm
+  // away, with no minimum there.)
   ContactState past_fold(double psi, double q, const ContactState& old, Side side) {
     const auto& g = solver_.geometry();
+    const auto circle_minimum = [&](double chi) {
+      const ContactTracker::GapDerivatives d =
+          tracker_.gap_derivatives(old, side, chi, old.delta(side));
+      if (!d.valid) return std::numeric_limits<double>::infinity();
+      return d.delta_delta > 0 ? d.gap - 0.5 * d.d_delta * d.d_delta / d.delta_delta : d.gap;
+    };
+    const double chi0 = old.chi(side);
     TrackedMinimum best;
-    for (const double offset : {-2e-5, 2e-5}) {
-      const TrackedMinimum m = tracker_.polish(old, side, old.chi(side) + offset, old.delta(side));
-      if (m.found && std::abs(m.chi - old.chi(side)) >= kFoldJump && m.gap < best.gap) best = m;
+    double nearest_hump = std::numeric_limits<double>::infinity();
+    for (const double direction : {-1.0, 1.0}) {
+      double previous = circle_minimum(chi0), hump = -1.0, bottom = -1.0;
+      for (int i = 1; i * kFoldWalk <= kBranchJump; ++i) {
+        const double distance = i * kFoldWalk, value = circle_minimum(chi0 + direction * distance);
+        if (!std::isfinite(value)) break;
+        if (hump < 0 && value < previous) hump = distance - kFoldWalk;  // past the maximum
+        if (hump >= 0 && !(value < previous)) break;                    // past the bottom
+        if (hump >= 0) bottom = distance;
+        previous = value;
+      }
+      if (bottom < 0 || !(hump < nearest_hump)) continue;
+      const TrackedMinimum m =
+          tracker_.polish(old, side, chi0 + direction * bottom, old.delta(side));
+      if (m.found && std::abs(m.chi - (chi0 + direction * bottom)) <= 2 * kFoldWalk &&
+          std::abs(m.chi - chi0) >= kFoldJump) {
+        best = m;
+        nearest_hump = hump;
+      }
     }
     ContactState fresh;
     fresh.status = ContactStatus::kNotConverged;
@@ -851,6 +879,7 @@ class KinematicIntegrator {
     }
     return fresh;
   }
+  static constexpr double kFoldWalk = 1e-6;  // [m] past_fold()'s step along the wheel
 
   void record(double t, const double* u, const ContactState& s, Orbit& out) const {
     out.yaw_amplitude = std::max(out.yaw_amplitude, std::abs(s.yaw));
@@ -990,20 +1019,31 @@ class KinematicIntegrator {
     return true;
   }
 
-  // CVODE could not step past t because every solve beyond it landed on another minimum
-  // (left_branch()): the branch ends there, a fold the gap-curvature events did not catch (its
-  // curvature falls to zero within CVODE's last, tiny step). Switched as at a fold event from
-  // the state at t, and counted as located (it is bracketed by that step). False if it is not
-  // that case, or no distinct branch is found (the failure then stands, with its message).
+  // CVODE could not step past t, the end of a branch that the fold events did not switch at:
+  // - every solve beyond t landed on another minimum (left_branch()): the branch's curvature
+  //   falls to zero within CVODE's last, tiny step, and no fold event fired;
+  // - or no solve beyond t converged while the contact of a side is within the fold event's
+  //   margin (G*'' < kFoldMargin): the event fired earlier, found no distinct minimum to move to
+  //   while the branch still held one (the measured MiniProf pair at 1:40, 2 mm: the minimum
+  //   past the fold, 0.52 mm away, is a distinct one only in the last 1e-4 rad before the
+  //   fold), and the branch folds within CVODE's last step (G*'' ∝ √(t_fold − t): 2e-4 /m at
+  //   the stop, a fold some 1e-12 rad ahead).
+  // Switched as at a fold event from the state at t, and counted as located (it is bracketed by
+  // that step). False if it is neither case, or no distinct branch is found (the failure then
+  // stands, with its message).
   bool fold_at_branch_end(double t, double* u, Orbit& out) {
-    if (!options_.detect_jumps || options_.jumps_end_orbit || !rejected_left_branch_ ||
-        !(rejected_time_ >= t) || ++branch_end_folds_ > 8)
+    if (!options_.detect_jumps || options_.jumps_end_orbit || !(rejected_time_ >= t) ||
+        ++branch_end_folds_ > 8)
       return false;
     current_ = accepted_;
     CVodeGetDky(cvode_.memory(), t, 0, cvode_.state());
+    const auto ends_here = [&](Side side) {
+      return rejected_left_branch_
+                 ? std::abs(rejected_.chi(side) - accepted_.chi(side)) > kBranchJump
+                 : tracker_.fold_function(accepted_, side) < kFoldMargin;
+    };
     for (const Side side : kBothSides)
-      if (std::abs(rejected_.chi(side) - accepted_.chi(side)) > kBranchJump &&
-          switch_branch(t, u[0], u[1], side, true, out)) {
+      if (ends_here(side) && switch_branch(t, u[0], u[1], side, true, out)) {
         ++out.located_jumps;
         rejected_left_branch_ = false;
         if (!restart_after_switch(t, u, out)) return false;
@@ -1492,7 +1532,7 @@ class KinematicIntegrator {
   long scan_base_ = 0;                     // tracker_.full_scans() at the start of the orbit
   long refresh_base_ = 0, skip_base_ = 0;  // refreshes(), certified_skips() then
   OrbitStages stages_;                     // this orbit's, with options_.time_stages
-  Eigen::PartialPivLU<Eigen::Matrix<double, 10, 10>> chord_;  // solve_state()'s LU
+  detail::LuFactors<10> chord_;            // solve_state()'s LU
   bool chord_valid_ = false;
   ContactState root_state_;  // the last contact solved by the root function, at (ψ, q) =
   std::array<double, 2> root_key_{std::numeric_limits<double>::quiet_NaN(), 0.0};

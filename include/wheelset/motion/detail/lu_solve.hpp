@@ -1,5 +1,5 @@
-// wheelset/motion/detail/lu_solve.hpp — the solve with a stored fixed-size LU, unrolled (the
-// chord iteration of the integrator's right-hand side).
+// wheelset/motion/detail/lu_solve.hpp — a fixed-size LU for repeated solves, unrolled (the chord
+// iteration of the integrator's right-hand side).
 #pragma once
 
 #include <Eigen/LU>
@@ -7,33 +7,55 @@
 namespace wheelset {
 
 namespace detail {
-// x = A⁻¹ b from the partial-pivoting LU of a fixed-size A (P A = L U, L unit lower): forward
-// and back substitution in plain row order (Eigen's PartialPivLU::solve takes its general
-// triangular-solve kernels at this size and agrees to ~1e-13 relative), unrolled in full. The
+// The partial-pivoting LU of a fixed-size A (P A = L U, L unit lower, Eigen's PartialPivLU)
+// with what its solves need at hand: the reciprocals of U's diagonal and the permutation as row
+// indices. solve() is forward and back substitution on a plain array, unrolled in full (GCC
+// leaves the triangular loops rolled at -O3, with a load and a store per operation), in the
+// order that keeps the latency chain short: each unknown enters its successors' sums last and
+// is scaled by a multiplication, not a division (a solve is latency-bound: 10 dependent
+// divisions were half its time). It agrees with PartialPivLU::solve to ~1e-13 relative. The
 // chord iteration of the right-hand side solves two or three times per call (measurements:
 // docs/theory.md, "Cost").
 template <int N>
-Eigen::Matrix<double, N, 1> lu_solve(const Eigen::PartialPivLU<Eigen::Matrix<double, N, N>>& lu,
-                                     const Eigen::Matrix<double, N, 1>& b) {
-  const Eigen::Matrix<double, N, N>& m = lu.matrixLU();
-  const Eigen::Matrix<double, N, 1> pb = lu.permutationP() * b;
-  // On a plain array that stays in registers, every loop unrolled (GCC leaves the triangular
-  // loops rolled at -O3, with a load and a store per operation: twice the instructions).
-  double x[N];
-#pragma GCC unroll 16
-  for (int i = 0; i < N; ++i) x[i] = pb[i];
-#pragma GCC unroll 16
-  for (int i = 1; i < N; ++i)
-#pragma GCC unroll 16
-    for (int j = 0; j < i; ++j) x[i] -= m(i, j) * x[j];
-#pragma GCC unroll 16
-  for (int i = N - 1; i >= 0; --i) {
-#pragma GCC unroll 16
-    for (int j = i + 1; j < N; ++j) x[i] -= m(i, j) * x[j];
-    x[i] /= m(i, i);
+class LuFactors {
+ public:
+  using Matrix = Eigen::Matrix<double, N, N>;
+  using Vector = Eigen::Matrix<double, N, 1>;
+
+  void compute(const Matrix& a) {
+    lu_.compute(a);
+    const Matrix& m = lu_.matrixLU();
+    for (int i = 0; i < N; ++i) inverse_diagonal_[i] = 1.0 / m(i, i);
+    // P b puts b_i at row indices(i).
+    const auto& p = lu_.permutationP().indices();
+    for (int i = 0; i < N; ++i) source_row_[p[i]] = i;
   }
-  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(x);
-}
+  const Eigen::PartialPivLU<Matrix>& lu() const { return lu_; }
+
+  // x = A⁻¹ b.
+  Vector solve(const Vector& b) const {
+    const Matrix& m = lu_.matrixLU();
+    double x[N];
+#pragma GCC unroll 16
+    for (int i = 0; i < N; ++i) x[i] = b[source_row_[i]];
+#pragma GCC unroll 16
+    for (int i = 1; i < N; ++i)
+#pragma GCC unroll 16
+      for (int j = 0; j < i; ++j) x[i] -= m(i, j) * x[j];
+#pragma GCC unroll 16
+    for (int i = N - 1; i >= 0; --i) {
+#pragma GCC unroll 16
+      for (int j = N - 1; j > i; --j) x[i] -= m(i, j) * x[j];
+      x[i] *= inverse_diagonal_[i];
+    }
+    return Eigen::Map<const Vector>(x);
+  }
+
+ private:
+  Eigen::PartialPivLU<Matrix> lu_;
+  double inverse_diagonal_[N] = {};
+  int source_row_[N] = {};
+};
 }  // namespace detail
 
 }  // namespace wheelset
