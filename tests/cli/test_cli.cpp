@@ -194,8 +194,8 @@ TEST(Cli, HalfPeriodsRunTheWholePeriodThroughAFold) {
     for (const auto& j : b["jumps"]) {
       if (!j["fold"].get<bool>()) continue;
       ++folds[j["side"].get<std::string>() == "left" ? 0 : 1];
-      fold_in_first_half = fold_in_first_half ||
-                           j["time_rad"].get<double>() < 0.5 * b["period_rad"].get<double>();
+      fold_in_first_half =
+          fold_in_first_half || j["time_rad"].get<double>() < 0.5 * b["period_rad"].get<double>();
     }
     EXPECT_EQ(a["by_reversibility"].get<bool>(), !fold_in_first_half);
     const double relative =
