@@ -853,7 +853,7 @@ class KinematicIntegrator {
       double previous = circle_minimum(chi0), hump = -1.0, bottom = -1.0;
       for (int i = 1; i * kFoldWalk <= kBranchJump; ++i) {
         const double distance = i * kFoldWalk, value = circle_minimum(chi0 + direction * distance);
-        if (!std::isfinite(value)) break;
+        if (!std::isfinite(value) || (hump < 0 && distance > nearest_hump)) break;  // no nearer
         if (hump < 0 && value < previous) hump = distance - kFoldWalk;  // past the maximum
         if (hump >= 0 && !(value < previous)) break;                    // past the bottom
         if (hump >= 0) bottom = distance;
@@ -1023,11 +1023,10 @@ class KinematicIntegrator {
   // - every solve beyond t landed on another minimum (left_branch()): the branch's curvature
   //   falls to zero within CVODE's last, tiny step, and no fold event fired;
   // - or no solve beyond t converged while the contact of a side is within the fold event's
-  //   margin (G*'' < kFoldMargin): the event fired earlier, found no distinct minimum to move to
-  //   while the branch still held one (the measured MiniProf pair at 1:40, 2 mm: the minimum
-  //   past the fold, 0.52 mm away, is a distinct one only in the last 1e-4 rad before the
-  //   fold), and the branch folds within CVODE's last step (G*'' ∝ √(t_fold − t): 2e-4 /m at
-  //   the stop, a fold some 1e-12 rad ahead).
+  //   margin (G*'' < kFoldMargin): the event fired earlier and found no valley to move to while
+  //   the branch still held its minimum, and the branch folds within CVODE's last step (the
+  //   measured MiniProf pair at 1:40, 2 mm: G*'' ∝ √(t_fold − t) is 2e-4 /m at the stop, a
+  //   fold some 5e-12 rad ahead; the build before stopped the orbit there).
   // Switched as at a fold event from the state at t, and counted as located (it is bracketed by
   // that step). False if it is neither case, or no distinct branch is found (the failure then
   // stands, with its message).
