@@ -832,10 +832,11 @@ class KinematicIntegrator {
   // At a fold of `side` (the contact's minimum merges with a maximum and vanishes) with no
   // distinct target further away: past the fold the gap falls from the contact over the
   // vanishing maximum into the valley the contact goes to. Walked along the circle-minimum gap
-  // G*(χ) = min_δ G (a Newton step in δ per point) in kFoldWalk steps up to kBranchJump on
-  // either side: up to the first maximum (the hump) and down to the bottom beyond it, which is
-  // polished. The side whose hump is nearer is the fold's (its maximum is the one merging with
-  // the contact). (polish() alone, from beside the contact, takes its 0.5 mm trust steps where
+  // G*(χ) = min_δ G (a Newton step in δ per point) up to kBranchJump on either side, in
+  // kFoldWalk steps near the contact and steps of a tenth of the distance beyond 10 µm (some 60
+  // evaluations a side): up to the first maximum (the hump) and down to the bottom beyond it,
+  // which is polished. The side whose hump is nearer is the fold's (its maximum is the one merging
+  // with the contact). (polish() alone, from beside the contact, takes its 0.5 mm trust steps where
   // the gap is not convex and can end on a slope: on the MiniProf pair at 1:40, 2 mm, 0.52 mm
   // away, with no minimum there.)
   ContactState past_fold(double psi, double q, const ContactState& old, Side side) {
@@ -850,19 +851,25 @@ class KinematicIntegrator {
     TrackedMinimum best;
     double nearest_hump = std::numeric_limits<double>::infinity();
     for (const double direction : {-1.0, 1.0}) {
-      double previous = circle_minimum(chi0), hump = -1.0, bottom = -1.0;
-      for (int i = 1; i * kFoldWalk <= kBranchJump; ++i) {
-        const double distance = i * kFoldWalk, value = circle_minimum(chi0 + direction * distance);
+      double previous = circle_minimum(chi0), hump = -1.0, bottom = -1.0, distance = 0.0;
+      double step = kFoldWalk, bottom_step = kFoldWalk;
+      while (distance + step <= kBranchJump) {
+        distance += step;
+        const double value = circle_minimum(chi0 + direction * distance);
         if (!std::isfinite(value) || (hump < 0 && distance > nearest_hump)) break;  // no nearer
-        if (hump < 0 && value < previous) hump = distance - kFoldWalk;  // past the maximum
-        if (hump >= 0 && !(value < previous)) break;                    // past the bottom
-        if (hump >= 0) bottom = distance;
+        if (hump < 0 && value < previous) hump = distance - step;  // past the maximum
+        if (hump >= 0 && !(value < previous)) break;               // past the bottom
+        if (hump >= 0) {
+          bottom = distance;
+          bottom_step = step;
+        }
         previous = value;
+        step = std::max(kFoldWalk, 0.1 * distance);  // 1 µm steps near the contact, then 10 %
       }
       if (bottom < 0 || !(hump < nearest_hump)) continue;
       const TrackedMinimum m =
           tracker_.polish(old, side, chi0 + direction * bottom, old.delta(side));
-      if (m.found && std::abs(m.chi - (chi0 + direction * bottom)) <= 2 * kFoldWalk &&
+      if (m.found && std::abs(m.chi - (chi0 + direction * bottom)) <= 2 * bottom_step &&
           std::abs(m.chi - chi0) >= kFoldJump) {
         best = m;
         nearest_hump = hump;
