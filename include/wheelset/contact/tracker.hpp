@@ -94,6 +94,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -412,15 +413,15 @@ class ContactTracker {
     double key = -std::numeric_limits<double>::infinity(), angle = 0.0, lateral = 0.0;
     bool holds(const Ahead& t) const { return key - angle * t.angle - lateral * t.lateral >= 0; }
   };
-  // The conjunction of conditions c_i − a_i T_A − l_i T_L ≥ 0 as one certificate: at the totals
-  // (T_A0, T_L0) each holds with a margin r_i > 0, so all hold while
+  // The conjunction of conditions r_i − a_i (T_A − T_A0) − l_i (T_L − T_L0) ≥ 0, each with its
+  // margin r_i > 0 at the totals (T_A0, T_L0), as one certificate: all hold while
   // 1 − max(a_i / r_i)(T_A − T_A0) − max(l_i / r_i)(T_L − T_L0) ≥ 0.
   class Conjunction {
    public:
     Conjunction(double angle_total, double lateral_total)
         : angle_total_(angle_total), lateral_total_(lateral_total) {}
-    void add(double c, double a, double l) {
-      const double r = c - a * angle_total_ - l * lateral_total_;
+    // A condition with margin r now, falling at the rates a and l of the totals.
+    void add(double r, double a, double l) {
       if (!(r > 0)) {
         ok_ = false;
         return;
@@ -428,7 +429,9 @@ class ContactTracker {
       angle_ = std::max(angle_, a / r);
       lateral_ = std::max(lateral_, l / r);
     }
-    void add(const Certificate& c) { add(c.key, c.angle, c.lateral); }
+    void add(const Certificate& c) {
+      add(c.key - c.angle * angle_total_ - c.lateral * lateral_total_, c.angle, c.lateral);
+    }
     Certificate certificate() const {
       if (!ok_) return {};
       return {1 + angle_ * angle_total_ + lateral_ * lateral_total_, angle_, lateral_};
@@ -604,7 +607,8 @@ class ContactTracker {
         c = std::max(c, end_curvatures(j));
       t.block_curvature.push_back(c * (1 + 1e-9) + 1e-9);
     }
-    // The maxima over three neighbouring blocks b − 1, b, b + 1 for b = −1 … nb (max_slope()).
+    // The maxima over three neighbouring blocks b − 1, b, b + 1 for b = −1 … nb
+    // (window_maxima()).
     const long nb = static_cast<long>(t.block_slope.size());
     for (long b = -1; b <= nb; ++b) {
       double s = 0.0, c = 0.0;
@@ -643,22 +647,14 @@ class ContactTracker {
           ((6 * t2 - 6 * t) * (v0 - v1) + (3 * t2 - 4 * t + 1) * m0 + (3 * t2 - 2 * t) * m1) / step;
       e[2] = ((12 * t - 6) * (v0 - v1) + (6 * t - 4) * m0 + (6 * t - 2) * m1) / (step * step);
     }
-    // The largest |c_r'| within ±window of u (a block maximum, three blocks; 0 beyond them).
-    double max_slope(double u) const {
-      const long b = window(u);
-      return b < 0 ? 0.0 : window_slope[static_cast<std::size_t>(b)];
-    }
-    // The largest |c_r''| within ±window of u (0 beyond the blocks, where the tangent is
-    // continued).
-    double max_curvature(double u) const {
-      const long b = window(u);
-      return b < 0 ? 0.0 : window_curvature[static_cast<std::size_t>(b)];
-    }
-    // The index into window_*: b + 1 for the block b of u, −1 beyond the blocks around the rail.
-    long window(double u) const {
+    // The largest |c_r'| and |c_r''| within ±window of u (block maxima, three blocks; 0 beyond
+    // them, where the tangent is continued).
+    std::pair<double, double> window_maxima(double u) const {
       const long b = static_cast<long>((u - lower) / step) / per_block;
       const long nb = static_cast<long>(block_slope.size());
-      return b < -1 || b > nb ? -1 : b + 1;
+      if (b < -1 || b > nb) return {0.0, 0.0};
+      const auto i = static_cast<std::size_t>(b + 1);
+      return {window_slope[i], window_curvature[i]};
     }
   };
 
@@ -718,9 +714,8 @@ class ContactTracker {
     const Table& t = tables_[index(d.side)];
     d.value[k] = grid_gap(d, f, k);
     const double qy = f.sp * d.a[k] * f.sd + f.cp * d.py[k], qz = d.a[k] * f.cd;
-    const long window = t.window(sg * (f.ct * qy - f.st * qz + f.y) - g_.d);
-    d.slope[k] = window < 0 ? 0.0 : t.window_slope[static_cast<std::size_t>(window)];
-    d.rail_curvature[k] = window < 0 ? 0.0 : t.window_curvature[static_cast<std::size_t>(window)];
+    std::tie(d.slope[k], d.rail_curvature[k]) =
+        t.window_maxima(sg * (f.ct * qy - f.st * qz + f.y) - g_.d);
     d.stamp[k] = d.update_id;
     ++d.refresh_count;
     d.at_lateral[k] = d.total_lateral;
@@ -768,10 +763,10 @@ class ContactTracker {
   // A point whose gap the bound no longer keeps above the threshold is skipped while its bowl
   // certificate (3b) holds.
   void examine(SideGrid& d, const Frame& f, std::size_t b) {
-    const double lateral_ahead = d.total_lateral + 2 * growth_ * d.step.lateral;
+    const Ahead ahead = ahead_of(d);
+    const double lateral_ahead = ahead.lateral;
     const double vertical_ahead = options_.track + d.total_vertical + 2 * growth_ * d.step.vertical;
     const double window_start = d.total_lateral - options_.window;
-    const Ahead ahead = ahead_of(d);
     for (std::size_t k = b * kBlock; k < block_end(d, b); ++k) {
       if (d.at_lateral[k] < window_start || d.off_key[k] <= lateral_ahead) {
         refresh(d, f, k);
@@ -830,12 +825,19 @@ class ContactTracker {
   void certify(SideGrid& d, double delta_c) const {
     const std::size_t n = d.chi.size();
     const double psi = d.cap_yaw, theta = d.cap_roll, dm = 10 * psi + 0.01;
-    const double ta = d.total_angle, tl = d.total_lateral, window = options_.window;
+    const double window = options_.window;
+    // Per unit of angle travel: |Δ(R p_χ)| (1 + S) of a wheel tangent p_χ = (c_w' sin δ, σ,
+    // c_w' cos δ), |p_χ| ≤ 1 + |c_w'|; and |∂_δΔG| / |a| (header, 3b).
+    const auto tangent = [&](double slope, double wheel_slope) {
+      return (1 + slope) * (wheel_slope * dm + psi + 1 + wheel_slope);
+    };
+    const auto along_circle = [&](double slope) {
+      return psi + 2 * theta + slope * (1 + dm + psi);
+    };
     // The drift of a circle's lowest point over a certificate: ΔG_δ / G_δδ with G_δδ ≥ |a| / 2
     // and the bound of |∂_δΔG| over kCertAngle and the window, plus the contact's own δ.
     const auto drift = [&](double slope, double curvature) {
-      return 2 * ((psi + 2 * theta + slope * (1 + dm + psi)) * kCertAngle +
-                  curvature * (psi + theta) * window) +
+      return 2 * (along_circle(slope) * kCertAngle + curvature * (psi + theta) * window) +
              kCertAngle;
     };
     // Only a point that the bound may soon no longer keep above the threshold needs one.
@@ -850,8 +852,7 @@ class ContactTracker {
       if (!d.certifiable[k] || !d.certifiable[j] || !(needed(k) || needed(j))) continue;
       const double S = std::max(d.slope[k], d.slope[j]),
                    C = std::max(d.rail_curvature[k], d.rail_curvature[j]);
-      const double c1 = d.pair_wheel_slope[k], p_chi = 1 + c1, a = d.pair_a[k],
-                   h = d.chi[j] - d.chi[k];
+      const double c1 = d.pair_wheel_slope[k], a = d.pair_a[k], h = d.chi[j] - d.chi[k];
       // The lowest points' distances from the contact's δ over the certificate.
       const double sk = std::abs(d.delta_star[k] - delta_c) + drift(S, C),
                    sj = std::abs(d.delta_star[j] - delta_c) + drift(S, C);
@@ -863,20 +864,15 @@ class ContactTracker {
                         6 * C * a * a * (psi + theta) * (psi + theta);
       const double vertex_error = m3 * (sk * sk * sk + sj * sj * sj) / 3;
       const double diff = d.value[j] - d.value[k];
-      const double margin = std::abs(diff) - 2 * vertex_error - kCertMargin;
-      Conjunction all(ta, tl);
-      all.add(margin +
-                  (h * (1 + S) * (c1 * dm + psi + p_chi) +
-                   (sk + sj) * a * (psi + 2 * theta + S * (1 + dm + psi))) *
-                      ta +
-                  (h * C * p_chi + (sk + sj) * a * C * (psi + theta)) * tl,
-              h * (1 + S) * (c1 * dm + psi + p_chi) +
-                  (sk + sj) * a * (psi + 2 * theta + S * (1 + dm + psi)),
-              h * C * p_chi + (sk + sj) * a * C * (psi + theta));
-      all.add(ta + kCertAngle, 1.0, 0.0);
-      all.add(tl + 0.5 * window, 0.0, 1.0);
+      // |ΔD| ≤ h sup|∂_χΔG| + |δ_a − δ_b| sup|∂_δΔG| (header, 3b).
+      Conjunction all(d.total_angle, d.total_lateral);
+      all.add(std::abs(diff) - 2 * vertex_error - kCertMargin,
+              h * tangent(S, c1) + (sk + sj) * a * along_circle(S),
+              h * C * (1 + c1) + (sk + sj) * a * C * (psi + theta));
+      all.add(kCertAngle, 1.0, 0.0);
+      all.add(0.5 * window, 0.0, 1.0);
       d.pair[k] = all.certificate();
-      if (d.pair[k].holds({ta, tl})) d.pair_sign[k] = diff > 0 ? 1.0 : -1.0;
+      if (d.pair[k].holds({d.total_angle, d.total_lateral})) d.pair_sign[k] = diff > 0 ? 1.0 : -1.0;
     }
     for (const std::size_t k : d.refreshed) {
       d.point[k] = {};
@@ -887,14 +883,12 @@ class ContactTracker {
       // |ΔG_χ| at the grid point and the contact's δ: (1 + S)|Δ(R p_χ)| + C |Δu| |p_χ| for the
       // pose, |G_χδ| ≤ (1 + S)|c_w'| + C |p_χ| |a| (ψc + ϑc) for the contact's δ.
       const double S = d.slope[k], C = d.rail_curvature[k], c1 = std::abs(d.wheel_slope[k]),
-                   p_chi = 1 + c1, a = std::abs(d.a[k]);
-      const double angle =
-          (1 + S) * (c1 * dm + psi + p_chi) + (1 + S) * c1 + C * p_chi * a * (psi + theta);
-      const double lateral = C * p_chi;
-      Conjunction all(ta, tl);
-      all.add(std::abs(d.d_chi[k]) - kCertMargin + angle * ta + lateral * tl, angle, lateral);
-      all.add(ta + kCertAngle, 1.0, 0.0);
-      all.add(tl + window, 0.0, 1.0);
+                   a = std::abs(d.a[k]);
+      Conjunction all(d.total_angle, d.total_lateral);
+      all.add(std::abs(d.d_chi[k]) - kCertMargin,
+              tangent(S, c1) + (1 + S) * c1 + C * (1 + c1) * a * (psi + theta), C * (1 + c1));
+      all.add(kCertAngle, 1.0, 0.0);
+      all.add(window, 0.0, 1.0);
       all.add(d.pair[p]);
       d.point[k] = all.certificate();
     }

@@ -832,7 +832,7 @@ class KinematicIntegrator {
   // At a fold of `side` (the contact's minimum merges with a maximum and vanishes) with no
   // distinct target further away: past the fold the gap falls from the contact over the
   // vanishing maximum into the valley the contact goes to. Walked along the circle-minimum gap
-  // G*(χ) = min_δ G (a Newton step in δ per point) up to kBranchJump on either side, in
+  // G*(χ) = min_δ G (SideGap::circle()) up to kBranchJump on either side, in
   // kFoldWalk steps near the contact and steps of a tenth of the distance beyond 10 µm (some 60
   // evaluations a side): up to the first maximum (the hump) and down to the bottom beyond it,
   // which is polished. The side whose hump is nearer is the fold's (its maximum is the one merging
@@ -841,11 +841,11 @@ class KinematicIntegrator {
   // away, with no minimum there.)
   ContactState past_fold(double psi, double q, const ContactState& old, Side side) {
     const auto& g = solver_.geometry();
+    const SideGap gap(g, old, side);
+    const LocalProfile& wheel = g.wheel[index(side)];
     const auto circle_minimum = [&](double chi) {
-      const ContactTracker::GapDerivatives d =
-          tracker_.gap_derivatives(old, side, chi, old.delta(side));
-      if (!d.valid) return std::numeric_limits<double>::infinity();
-      return d.delta_delta > 0 ? d.gap - 0.5 * d.d_delta * d.d_delta / d.delta_delta : d.gap;
+      return chi >= wheel.lower() && chi <= wheel.upper() ? gap.circle(chi, old.delta(side)).first
+                                                          : std::numeric_limits<double>::infinity();
     };
     const double chi0 = old.chi(side);
     TrackedMinimum best;
